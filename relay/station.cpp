@@ -89,6 +89,12 @@ bool Station::next_event_needs_settlement() const {
   return !events_.empty() && needs_settlement(events_.top().kind);
 }
 
+TimeNs Station::next_decision_ns() const {
+  if (events_.empty()) return kNever;
+  const Event& e = events_.top();
+  return e.at_ns + (e.kind == Ev::ack_timeout ? config_.ack_decision_extra_ns : 0);
+}
+
 TimeNs Station::next_wake_ns(TimeNs guard_ns) const {
   if (events_.empty()) return kNever;
   const Event& e = events_.top();

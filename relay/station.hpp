@@ -171,6 +171,9 @@ class Station {
   // caller must let settled_until_ns (rather than now_ns) reach it.
   [[nodiscard]] TimeNs next_event_ns() const;
   [[nodiscard]] bool next_event_needs_settlement() const;
+  // The model time the next event may be decided at: its time, plus the ACK-timeout slack
+  // (StationConfig::ack_decision_extra_ns) when it is an ACK timeout. kNever when idle.
+  [[nodiscard]] TimeNs next_decision_ns() const;
   // When a real-time caller with this guard (now - settled) must call advance next.
   [[nodiscard]] TimeNs next_wake_ns(TimeNs guard_ns) const;
 

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   uint64_t seed = 1;
   std::size_t queue = 32;
   double guard_ms = opt.guard_real_s * 1e3;
+  double ack_slack_ms = opt.ack_slack_real_s * 1e3;
   app.add_option("--scenario", scenario_path, "Scenario TOML (as `ridanet up` writes it)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -56,6 +57,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "RNG seed (station k uses seed + k)")->capture_default_str();
   app.add_option("--queue", queue, "Store-and-forward queue capacity")->capture_default_str();
   app.add_option("--guard-ms", guard_ms, "Real-time guard for DDS delivery")->capture_default_str();
+  app.add_option("--ack-slack-ms", ack_slack_ms,
+                 "Extra real time an ACK timeout waits (frames it releases are then heard late)")
+      ->capture_default_str();
   app.add_option("--stats-period-s", opt.stats_period_s)->capture_default_str();
   app.add_option("--autostart-after-s", opt.autostart_after_s,
                  "Start without a launcher after this many seconds");
@@ -80,6 +84,7 @@ int main(int argc, char** argv) {
     }
     opt.vendor = *vendor;
     opt.guard_real_s = guard_ms * 1e-3;
+    opt.ack_slack_real_s = ack_slack_ms * 1e-3;
     const auto scenario = relay::load_scenario_file(scenario_path);
     relay::StationConfigOptions copt;
     copt.seed = seed;

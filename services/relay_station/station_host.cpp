@@ -151,10 +151,10 @@ struct StationHost::Impl {
 
   void setup(std::vector<relay::StationConfig> hosted) {
     for (auto& cfg : hosted) {
-      // Guard in model time; the launcher's time scale is known only at the start, so take the
+      // Slack in model time; the launcher's time scale is known only at the start, so take the
       // larger of the two (more settlement is always safe).
       cfg.ack_decision_extra_ns =
-          static_cast<TimeNs>(opt.guard_real_s * 1e9 * std::max(1.0, opt.time_scale));
+          static_cast<TimeNs>(opt.ack_slack_real_s * 1e9 * std::max(1.0, opt.time_scale));
       auto h = std::make_unique<Hosted>();
       h->host = this;
       h->cfg = std::move(cfg);
@@ -354,9 +354,11 @@ struct StationHost::Impl {
         for (auto& f : heard[i]) h.engine->on_frame_heard(f);
         for (auto [idx, up] : alive[i]) h.engine->set_neighbour_alive(idx, up, model_now);
         for (auto& c : cmds[i]) h.engine->submit_downlink(model_now, encode_motor_command(c));
+        // A packet enters the radio at its ready time, as in the virtual air, not when this
+        // loop woke: the loop's lag must not add to the latency the surface measures.
         if (h.source)
           while (auto pkt = h.source->poll(model_now))
-            h.engine->submit_uplink(model_now, std::move(pkt->bytes));
+            h.engine->submit_uplink(pkt->ready_ns, std::move(pkt->bytes));
         if (h.replica)
           while (h.replica->next_ready_ns() <= model_now) {
             const auto seq = h.replica->next_sequence();
@@ -373,7 +375,9 @@ struct StationHost::Impl {
       // next source packet, the next stats report, the end of the run.
       int64_t wake = std::min(next_stats, end_mono);
       for (auto& h : stations) {
-        const TimeNs t = h->engine->next_event_ns();
+        // The model instant the next decision may be taken at (an ACK timeout waits its slack
+        // too), then the guard in real time for decisions that wait for the air.
+        const TimeNs t = h->engine->next_decision_ns();
         if (t != relay::kNever)
           wake = std::min(wake, clock.monotonic_for(t) +
                                     (h->engine->next_event_needs_settlement() ? guard_real : 0));

@@ -49,7 +49,8 @@ struct UpOptions {
   double match_timeout_s = 0.0;  // 0: 30 s + 0.2 s per station
   uint64_t seed = 1;
   std::size_t queue = 32;
-  double guard_ms = 0.0;  // 0: ridanet-relay's default
+  double guard_ms = 0.0;       // 0: ridanet-relay's default
+  double ack_slack_ms = -1.0;  // < 0: ridanet-relay's default
 };
 
 std::string self_dir() {
@@ -262,6 +263,12 @@ void run_up(UpOptions& o) {
               std::to_string(o.queue),
               "--stats-period-s",
               "0.5"};
+    // The relays learn the time scale from run control at the start; they are told it here too
+    // so that slack given in real time converts to model time before the run.
+    c.argv.insert(c.argv.end(), {"--time-scale", fmt::format("{}", o.time_scale)});
+    if (o.guard_ms > 0) c.argv.insert(c.argv.end(), {"--guard-ms", fmt::format("{}", o.guard_ms)});
+    if (o.ack_slack_ms >= 0)
+      c.argv.insert(c.argv.end(), {"--ack-slack-ms", fmt::format("{}", o.ack_slack_ms)});
     c.log_path = (dir / "logs" / (c.name + ".log")).string();
     group.start(c);
   }
@@ -433,6 +440,9 @@ void add_up_command(CLI::App& app) {
   cmd->add_option("--queue", o.queue, "Store-and-forward queue per station")->capture_default_str();
   cmd->add_option("--guard-ms", o.guard_ms,
                   "Real-time guard for DDS delivery before air decisions (0: relay default)");
+  cmd->add_option("--ack-slack-ms", o.ack_slack_ms,
+                  "Extra real time an ACK timeout waits (default: the relay's, 0); frames it "
+                  "releases are heard late by that much");
   cmd->add_flag("--force", o.force, "Run even if the link budget says the chain cannot connect");
   cmd->add_flag("--quiet", o.quiet, "No live view");
   cmd->callback([] { run_up(o); });
