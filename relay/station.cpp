@@ -149,6 +149,7 @@ void Station::on_frame_heard(const AirFrame& frame) {
   const bool late = frame.start_ns <= processed_ns_;
   heard_.push_back(std::move(h));
   if (!heard_.back().candidate) return;
+  ++c_.heard;
   if (late) {
     // Its start was settled without it (it reached us later than the caller's guard): decisions
     // already taken (CCAs, preamble locks) did not see it. Whether the receiver could have

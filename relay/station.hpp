@@ -113,7 +113,8 @@ struct StationCounters {
   std::uint64_t rx_sync_lost = 0;      // bit error in SFD/PHR: never reached the MAC
   std::uint64_t rx_half_duplex = 0;    // arrived while transmitting
   std::uint64_t rx_receiver_busy = 0;  // arrived while locked on another frame
-  std::uint64_t rx_late = 0;           // handed in after its start had been settled
+  std::uint64_t heard = 0;             // frames handed in strong enough to lock onto
+  std::uint64_t rx_late = 0;           // ... of them handed in after their start was settled
   std::uint64_t rx_malformed = 0;      // PSDU > 127 octets or airtime not its length: ignored
   std::uint64_t acks_rx = 0;
   // Simulation truth, not something a radio can know: ACKs accepted (sequence matched) that

@@ -1,4 +1,4 @@
 if(RIDANET_WITH_BUS)
   add_subdirectory(bus)
-  add_subdirectory(relay_station)
 endif()
+add_subdirectory(relay_station)  # its wire-stats mapping is DDS-free; the host needs the bus

@@ -13,6 +13,7 @@
 #include "services/bus/participant.hpp"
 #include "services/relay_station/model_clock.hpp"
 #include "services/relay_station/motor_command_codec.hpp"
+#include "services/relay_station/wire_stats.hpp"
 #include "services/topics.hpp"
 
 namespace ridanet::station {
@@ -118,34 +119,15 @@ struct StationHost::Impl {
     }
 
     StationStats make_stats(TimeNs model_now) const {
-      StationStats s;
-      s.station_id = static_cast<uint32_t>(cfg.index);
-      s.report_time_ns = static_cast<uint64_t>(monotonic_ns());
-      s.neighbours_expected = static_cast<uint32_t>(ears.size());
-      for (const auto& [idx, r] : ears)
-        s.neighbours_heard += r->matched().current_count > 0 ? 1 : 0;
+      uint32_t heard = 0;
+      for (const auto& [idx, r] : ears) heard += r->matched().current_count > 0 ? 1 : 0;
+      const auto report_ns = static_cast<uint64_t>(monotonic_ns());
       if (!engine) {
-        s.next_hop = UINT32_MAX;
+        StationStats s = to_station_stats(cfg, relay::StationCounters{}, heard, report_ns);
+        s.next_hop = kNoNextHop;
         return s;
       }
-      const auto c = engine->counters(model_now);
-      s.frames_tx = c.frames_tx;
-      s.frames_rx_ok = c.rx_ok;
-      s.frames_rx_fcs_error = c.rx_fcs_error;
-      s.acks_rx = c.acks_rx;
-      s.retries = c.retries;
-      s.cca_failures = c.drops[static_cast<std::size_t>(relay::DropReason::channel_access_failure)];
-      s.drops_queue_full = c.drops[static_cast<std::size_t>(relay::DropReason::queue_full)];
-      s.drops_retry_exhausted =
-          c.drops[static_cast<std::size_t>(relay::DropReason::retries_exhausted)];
-      s.forwarded = c.forwarded;
-      s.queue_depth = static_cast<uint32_t>(c.queue_depth);
-      s.next_hop = c.next_hop_up < 0 ? UINT32_MAX : static_cast<uint32_t>(c.next_hop_up);
-      s.route_changes = static_cast<uint32_t>(c.route_changes);
-      s.rssi_dbm = static_cast<float>(c.last_rssi_dbm);
-      s.per_measured = c.measured_uplink_per;
-      s.charge_used_mah = c.charge_used_c / 3.6;  // 1 mAh = 3.6 C
-      return s;
+      return to_station_stats(cfg, engine->counters(model_now), heard, report_ns);
     }
   };
 
@@ -244,25 +226,14 @@ struct StationHost::Impl {
     for (auto& h : stations) {
       h->stats.write(h->make_stats(model_now));
       if (h->accounting) {
-        const auto st = h->accounting->stats(model_now);
-        ridanet::StreamStats out;
-        out.stream_id = opt.stream.stream_id;
-        out.report_time_ns = static_cast<uint64_t>(model_now);
-        out.sent = st.sent;
-        out.delivered = st.delivered;
-        out.missing = st.missing;
-        out.in_flight = st.in_flight;
-        out.corrupted_detected = st.corrupted_detected;
-        out.undetected_corrupted = st.undetected_corrupted;
-        out.duplicates = st.duplicates;
         const double interval_s =
             static_cast<double>(h->replica->samples_per_packet()) / opt.stream.sample_rate_hz;
-        out.offered_bps = static_cast<double>(h->replica->packet_octets() * 8) / interval_s;
-        out.goodput_bps = st.goodput_bps;
-        out.latency_p50_ms = st.latency.p50_ms;
-        out.latency_p99_ms = st.latency.p99_ms;
-        out.latency_max_ms = st.latency.max_ms;
-        out.route_changes = static_cast<uint32_t>(h->route_changes);
+        StreamReportContext ctx;
+        ctx.stream_id = opt.stream.stream_id;
+        ctx.report_time_ns = static_cast<uint64_t>(model_now);
+        ctx.offered_bps = static_cast<double>(h->replica->packet_octets() * 8) / interval_s;
+        ctx.route_changes = static_cast<uint32_t>(h->route_changes);
+        const auto out = to_stream_stats(h->accounting->stats(model_now), ctx);
         h->stream_stats.write(out);
       }
     }
@@ -277,13 +248,13 @@ struct StationHost::Impl {
       fmt::print(stderr,
                  "station {} final at {:.3f} s: tx {} rx_ok {} fcs_err {} acks {} retries {} "
                  "cca_fail {} drop_full {} drop_retry {} fwd {} queue {} next_hop {} routes {} "
-                 "per {:.4f} charge {:.3f} mAh rx_late {}\n",
+                 "per {:.4f} charge {:.3f} mAh heard {} rx_late {}\n",
                  st.station_id, static_cast<double>(model_now) * 1e-9, st.frames_tx,
                  st.frames_rx_ok, st.frames_rx_fcs_error, st.acks_rx, st.retries, st.cca_failures,
                  st.drops_queue_full, st.drops_retry_exhausted, st.forwarded, st.queue_depth,
                  static_cast<int64_t>(st.next_hop == UINT32_MAX ? -1 : st.next_hop),
-                 st.route_changes, st.per_measured, st.charge_used_mah,
-                 h->engine ? h->engine->counters(model_now).rx_late : 0);
+                 st.route_changes, st.per_measured, st.charge_used_mah, st.frames_heard,
+                 st.frames_rx_late);
       if (h->accounting) {
         const auto a = h->accounting->stats(model_now);
         fmt::print(stderr,

@@ -2,6 +2,9 @@
 file(GLOB TEST_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # Tests of the CLI's pure parts compile the part itself instead (rules below).
 list(FILTER TEST_SRCS EXCLUDE REGEX "/test_(measure_view|sweep_plot)\\.cpp$")
+if(NOT RIDANET_WITH_BUS)  # `ridanet up` is built with the bus only
+  list(FILTER TEST_SRCS EXCLUDE REGEX "/test_up_virtual\\.cpp$")
+endif()
 foreach(src ${TEST_SRCS})
   get_filename_component(stem ${src} NAME_WE)
   ridanet_add_test(tools_${stem} SOURCES ${src} LIBS nlohmann_json::nlohmann_json LABELS tools)
@@ -12,7 +15,7 @@ endforeach()
 ridanet_add_test(tools_test_measure_view
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_measure_view.cpp
           ${CMAKE_SOURCE_DIR}/tools/ridanet/measure_view.cpp
-  LIBS ridanet_types nlohmann_json::nlohmann_json fmt::fmt LABELS tools)
+  LIBS ridanet_types ridanet_wire_stats nlohmann_json::nlohmann_json fmt::fmt LABELS tools)
 ridanet_add_test(tools_test_sweep_plot
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_plot.cpp
           ${CMAKE_SOURCE_DIR}/tools/ridanet/sweep_plot.cpp

@@ -24,6 +24,8 @@ nlohmann::json station_json(const StationView& v) {
       {"frames_tx", s.frames_tx},
       {"frames_rx_ok", s.frames_rx_ok},
       {"frames_rx_fcs_error", s.frames_rx_fcs_error},
+      {"frames_heard", s.frames_heard},
+      {"frames_rx_late", s.frames_rx_late},
       {"acks_rx", s.acks_rx},
       {"retries", s.retries},
       {"cca_failures", s.cca_failures},
@@ -66,6 +68,15 @@ AccountingCheck check_accounting(const std::vector<StreamStats>& streams) {
     }
   }
   return c;
+}
+
+Fidelity fidelity(const std::vector<StationView>& stations) {
+  Fidelity f;
+  for (const auto& v : stations) {
+    f.frames_heard += v.stats.frames_heard;
+    f.frames_late += v.stats.frames_rx_late;
+  }
+  return f;
 }
 
 EndToEnd end_to_end(const std::vector<StreamStats>& streams,
@@ -136,6 +147,12 @@ std::string render_view(const std::vector<StreamStats>& streams, std::vector<Sta
   const auto e = end_to_end(streams, stations);
   out += fmt::format("stations: retries {}, route changes {}\n", e.station_retries,
                      e.station_route_changes);
+  if (const auto f = fidelity(stations); f.frames_late > 0) {
+    out += fmt::format(
+        "fidelity: {} of {} frames heard ({:.2f} %) arrived after decisions they should have "
+        "influenced; CCA and collision outcomes are approximate (run slower: --time-scale < 1)\n",
+        f.frames_late, f.frames_heard, 100.0 * f.late_share());
+  }
   const auto check = check_accounting(streams);
   if (check.ok()) {
     out += "accounting: OK (sent = delivered + missing + in_flight; undetected corruption 0)\n";
@@ -185,6 +202,10 @@ nlohmann::json summary_json(const std::vector<StreamStats>& streams,
          {"route_changes", s.route_changes}});
   j["stations"] = nlohmann::json::array();
   for (const auto& v : stations) j["stations"].push_back(station_json(v));
+  const auto f = fidelity(stations);
+  j["fidelity"] = {{"frames_heard", f.frames_heard},
+                   {"frames_late", f.frames_late},
+                   {"late_share", f.late_share()}};
   j["accounting"] = {{"balanced", check.balanced},
                      {"undetected_zero", check.no_undetected_corruption},
                      {"problems", check.problems}};

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ridanet/types.hpp"
+#include "services/relay_station/wire_stats.hpp"
 
 namespace ridanet::cli {
 
@@ -45,9 +46,21 @@ struct EndToEnd {
   double loss_pct = 0.0;
 };
 
-// StationStats.next_hop when a station has no next hop (the surface, or no route): the
-// station host publishes UINT32_MAX (services/relay_station/station_host.cpp).
-inline constexpr uint32_t kNoNextHop = UINT32_MAX;
+using station::kNoNextHop;
+
+// How faithful the run was to the model: frames the stations could lock onto, and those that
+// reached a station after the decisions they should have influenced had been taken (CCA,
+// preamble lock). 0 late = the run is the model's; otherwise collisions and CCA outcomes are
+// approximate, and running slower (--time-scale < 1) shrinks the delivery delay in model time.
+struct Fidelity {
+  uint64_t frames_heard = 0;
+  uint64_t frames_late = 0;
+  [[nodiscard]] double late_share() const {
+    return frames_heard == 0 ? 0.0
+                             : static_cast<double>(frames_late) / static_cast<double>(frames_heard);
+  }
+};
+Fidelity fidelity(const std::vector<StationView>& stations);
 
 AccountingCheck check_accounting(const std::vector<StreamStats>& streams);
 EndToEnd end_to_end(const std::vector<StreamStats>& streams,
@@ -61,7 +74,8 @@ std::string render_view(const std::vector<StreamStats>& streams, std::vector<Sta
 // The summary: `sent`, `delivered`, `missing`, `in_flight`, `corrupted_detected`,
 // `undetected_corrupted`, `duplicates`, `goodput_bps`, `latency_ms` {p50,p99,max}, `stations`
 // [per-station counters], plus `offered_bps`, `loss_pct`, `retries`, `route_changes`,
-// `streams` [per stream] and `accounting` {balanced, undetected_zero, problems}.
+// `streams` [per stream], `accounting` {balanced, undetected_zero, problems} and `fidelity`
+// {frames_heard, frames_late, late_share}.
 nlohmann::json summary_json(const std::vector<StreamStats>& streams,
                             std::vector<StationView> stations, double elapsed_s);
 
