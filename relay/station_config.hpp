@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -40,6 +41,13 @@ struct RoutePolicy {
   int failures_before_reroute = 2;
   // While a nearer hop is down, one frame every probe interval is offered to it first.
   TimeNs probe_interval_ns = 1'000'000'000;
+  // The XBee 802.15.4 firmware's own behaviour: each radio sends to one fixed destination
+  // (DH/DL) and never routes around it. Goodput against hop count is measured this way.
+  [[nodiscard]] static RoutePolicy fixed() {
+    RoutePolicy p;
+    p.failures_before_reroute = std::numeric_limits<int>::max();
+    return p;
+  }
 };
 
 inline constexpr std::size_t kUartApiFramingOctets = 9;  // 0x7E, length 2, API id, frame

@@ -29,6 +29,14 @@ PackedImuSample synthetic_sample(std::uint64_t index, double sample_rate_hz) {
   return s;
 }
 
+SyntheticStreamParams synthetic_stream_for(const Scenario& s) {
+  SyntheticStreamParams p;
+  p.sample_rate_hz = s.sample_rate_hz;
+  p.format = s.packing;
+  p.max_payload_octets = static_cast<std::size_t>(s.radio.max_rf_payload_bytes);
+  return p;
+}
+
 SyntheticSource::SyntheticSource(SyntheticStreamParams params) : params_(params) {
   if (!(params_.sample_rate_hz > 0.0)) {
     throw std::invalid_argument("SyntheticSource: sample_rate_hz must be > 0");

@@ -12,6 +12,7 @@
 
 #include "relay/imu_packet.hpp"
 #include "relay/phy_constants.hpp"
+#include "relay/scenario.hpp"
 
 namespace ridanet::relay {
 
@@ -23,6 +24,9 @@ struct SyntheticStreamParams {
   std::size_t max_payload_octets = 100;  // XBee RF payload limit (radio preset)
   TimeNs epoch_ns = 0;                   // model time of sample 0
 };
+
+// The stream a scenario's BHA sends: its sample rate, packing and the radio's payload limit.
+SyntheticStreamParams synthetic_stream_for(const Scenario& s);
 
 struct SourcePacket {
   std::uint32_t sequence = 0;

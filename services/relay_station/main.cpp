@@ -2,6 +2,7 @@
 // Roles follow the station index: 0 is the BHA radio, the last is the surface receiver, the
 // others relay. Usually launched by `ridanet up`, which writes the scenario and starts the run.
 #include <signal.h>
+#include <sys/prctl.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   double rate_hz = 0.0;
   uint64_t seed = 1;
   std::size_t queue = 32;
+  bool fixed_routes = false;
   double guard_ms = opt.guard_real_s * 1e3;
   double ack_slack_ms = opt.ack_slack_real_s * 1e3;
   app.add_option("--scenario", scenario_path, "Scenario TOML (as `ridanet up` writes it)")
@@ -55,6 +57,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--rate-hz", rate_hz, "Synthetic sample rate (default: the scenario's)");
   app.add_option("--seed", seed, "RNG seed (station k uses seed + k)")->capture_default_str();
+  app.add_flag("--fixed-routes", fixed_routes,
+               "Never route around a silent next hop (XBee 802.15.4 firmware: fixed DH/DL)");
   app.add_option("--queue", queue, "Store-and-forward queue capacity")->capture_default_str();
   app.add_option("--guard-ms", guard_ms, "Real-time guard for DDS delivery")->capture_default_str();
   app.add_option("--ack-slack-ms", ack_slack_ms,
@@ -68,6 +72,9 @@ int main(int argc, char** argv) {
   app.add_option("--duration", opt.duration_s, "With --autostart-after-s: run length (model s)");
   CLI11_PARSE(app, argc, argv);
 
+  // Wake-ups are deadlines of the radio model: the default 50 us timer slack would eat a
+  // quarter of the 192 us turnaround lookahead (docs/station.md, "Settlement").
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   // Signals are taken by a thread of ours (sigwait), so block them before DDS starts threads.
   sigset_t set;
   sigemptyset(&set);
@@ -89,6 +96,7 @@ int main(int argc, char** argv) {
     relay::StationConfigOptions copt;
     copt.seed = seed;
     copt.queue_capacity = queue;
+    if (fixed_routes) copt.route = relay::RoutePolicy::fixed();
     auto configs = relay::derive_station_configs(scenario, copt);
     int first = 0, last = 0;
     if (!parse_range(stations_arg, first, last) || last >= static_cast<int>(configs.size())) {
@@ -107,9 +115,8 @@ int main(int argc, char** argv) {
       }
     }
     opt.synthetic_source = source == "synthetic";
-    opt.stream.sample_rate_hz = rate_hz > 0 ? rate_hz : scenario.sample_rate_hz;
-    opt.stream.format = scenario.packing;
-    opt.stream.max_payload_octets = static_cast<std::size_t>(scenario.radio.max_rf_payload_bytes);
+    opt.stream = relay::synthetic_stream_for(scenario);
+    if (rate_hz > 0) opt.stream.sample_rate_hz = rate_hz;
     station::StationHost host(scenario, std::move(hosted), opt);
     std::thread signals([&] {
       int sig = 0;

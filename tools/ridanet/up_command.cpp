@@ -25,6 +25,7 @@
 #include "tools/ridanet/measure_view.hpp"
 #include "tools/ridanet/process_group.hpp"
 #include "tools/ridanet/scenario_options.hpp"
+#include "tools/ridanet/virtual_run.hpp"
 
 namespace ridanet::cli {
 namespace {
@@ -38,6 +39,7 @@ struct UpOptions {
   std::string source = "synthetic";
   std::optional<double> rate_hz;
   std::string dds = "cyclonedds";
+  std::string air = "dds";  // dds: relay processes on the bus; virtual: the in-process model
   double duration_s = 30.0;
   double time_scale = 1.0;
   std::string summary;
@@ -49,6 +51,7 @@ struct UpOptions {
   double match_timeout_s = 0.0;  // 0: 30 s + 0.2 s per station
   uint64_t seed = 1;
   std::size_t queue = 32;
+  bool fixed_routes = false;
   double guard_ms = 0.0;       // 0: ridanet-relay's default
   double ack_slack_ms = -1.0;  // < 0: ridanet-relay's default
 };
@@ -163,6 +166,50 @@ class Monitor {
   bus::Reader<StreamStats> stream_;
 };
 
+nlohmann::json link_budget_json(const relay::ChainBudget& budget) {
+  nlohmann::json hops = nlohmann::json::array();
+  for (const auto& h : budget.hops)
+    hops.push_back({{"hop", h.index},
+                    {"distance_m", h.distance_m},
+                    {"margin_db", h.margin_db},
+                    {"predicted_per", h.per},
+                    {"predicted_goodput_bps", h.goodput_bps}});
+  return hops;
+}
+
+void write_summary(const UpOptions& o, const fs::path& dir, const nlohmann::json& j) {
+  std::ofstream(dir / "summary.json") << j.dump(2) << "\n";
+  if (!o.summary.empty()) std::ofstream(o.summary) << j.dump(2) << "\n";
+}
+
+// --air virtual: no processes, no DDS; the model's answer for the same string and seeds.
+void run_up_virtual(const UpOptions& o, const relay::Scenario& s, const relay::ChainBudget& budget,
+                    const fs::path& dir) {
+  if (o.source != "synthetic") {
+    fmt::print(stderr, "ridanet up: --air virtual needs --source synthetic\n");
+    throw Exit{2};
+  }
+  if (!o.quiet)
+    fmt::print(stderr, "ridanet up: {} stations in the virtual air, {:.0f} s (model)\n", s.stations,
+               o.duration_s);
+  const auto r = run_virtual_air(s, {o.duration_s, o.seed, o.queue, o.fixed_routes});
+  std::vector<StationView> views;
+  for (const auto& st : r.stations) views.push_back({st, 0.0});
+  auto j = summary_json(r.streams, views, r.model_time_s);
+  j["run"] = {
+      {"scenario", s.name},           {"run_dir", dir.string()}, {"air", "virtual"},
+      {"stations", s.stations},       {"hops", s.stations - 1},  {"duration_s", r.model_time_s},
+      {"wall_time_s", r.wall_time_s}, {"seed", o.seed},          {"fixed_routes", o.fixed_routes}};
+  j["link_budget"] = link_budget_json(budget);
+  write_summary(o, dir, j);
+  if (!o.quiet) {
+    fmt::print("{}\n", render_view(r.streams, views, r.model_time_s));
+    fmt::print(stderr, "ridanet up: summary in {}\n",
+               o.summary.empty() ? (dir / "summary.json").string() : o.summary);
+  }
+  if (!check_accounting(r.streams).ok()) throw Exit{1};
+}
+
 void run_up(UpOptions& o) {
   if (o.rate_hz) o.scenario.sample_rate_hz = o.rate_hz;
   relay::Scenario s;
@@ -197,6 +244,11 @@ void run_up(UpOptions& o) {
   fs::create_directories(dir / "logs");
   const std::string scenario_file = (dir / "scenario.toml").string();
   relay::write_scenario_file(s, scenario_file);
+
+  if (o.air == "virtual") {
+    run_up_virtual(o, s, budget, dir);
+    return;
+  }
 
   // Signals go to our own thread; children unblock them before exec.
   sigset_t set;
@@ -266,6 +318,7 @@ void run_up(UpOptions& o) {
     // The relays learn the time scale from run control at the start; they are told it here too
     // so that slack given in real time converts to model time before the run.
     c.argv.insert(c.argv.end(), {"--time-scale", fmt::format("{}", o.time_scale)});
+    if (o.fixed_routes) c.argv.emplace_back("--fixed-routes");
     if (o.guard_ms > 0) c.argv.insert(c.argv.end(), {"--guard-ms", fmt::format("{}", o.guard_ms)});
     if (o.ack_slack_ms >= 0)
       c.argv.insert(c.argv.end(), {"--ack-slack-ms", fmt::format("{}", o.ack_slack_ms)});
@@ -375,26 +428,20 @@ void run_up(UpOptions& o) {
   auto j = summary_json(streams, stations, static_cast<double>(stop_model) * 1e-9);
   j["run"] = {{"scenario", s.name},
               {"run_dir", dir.string()},
+              {"air", "dds"},
               {"dds", o.dds},
               {"stations", n},
               {"hops", n - 1},
               {"processes", proc},
               {"time_scale", o.time_scale},
+              {"fixed_routes", o.fixed_routes},
               {"duration_s", static_cast<double>(stop_model) * 1e-9},
               {"startup_to_all_matched_s", startup_s},
               {"interrupted", interrupted.load()},
               {"final_stream_report", final_ok}};
-  nlohmann::json hops = nlohmann::json::array();
-  for (const auto& h : budget.hops)
-    hops.push_back({{"hop", h.index},
-                    {"distance_m", h.distance_m},
-                    {"margin_db", h.margin_db},
-                    {"predicted_per", h.per},
-                    {"predicted_goodput_bps", h.goodput_bps}});
-  j["link_budget"] = hops;
+  j["link_budget"] = link_budget_json(budget);
   const std::string summary_path = o.summary.empty() ? (dir / "summary.json").string() : o.summary;
-  std::ofstream(dir / "summary.json") << j.dump(2) << "\n";
-  if (!o.summary.empty()) std::ofstream(o.summary) << j.dump(2) << "\n";
+  write_summary(o, dir, j);
   if (!o.quiet) {
     fmt::print("{}\n", render_view(streams, stations, static_cast<double>(stop_model) * 1e-9));
     fmt::print(stderr, "ridanet up: summary in {}\n", summary_path);
@@ -425,6 +472,11 @@ void add_up_command(CLI::App& app) {
   cmd->add_option("--rate-hz", o.rate_hz, "Synthetic sample rate (overrides the scenario's)");
   cmd->add_option("--dds", o.dds, "cyclonedds, fastdds, or mixed (processes alternate)")
       ->capture_default_str();
+  cmd->add_option("--air", o.air,
+                  "dds: relay processes on the bus; virtual: the same string in the in-process "
+                  "model (no DDS, faster than real time), the reference a DDS run is judged by")
+      ->check(CLI::IsMember({"dds", "virtual"}))
+      ->capture_default_str();
   cmd->add_option("--duration", o.duration_s, "Run length in model seconds")->capture_default_str();
   cmd->add_option("--time-scale", o.time_scale, "Model seconds per real second")
       ->capture_default_str();
@@ -437,6 +489,8 @@ void add_up_command(CLI::App& app) {
   cmd->add_option("--match-timeout-s", o.match_timeout_s,
                   "How long start-up may take (0: automatic)");
   cmd->add_option("--seed", o.seed, "RNG seed")->capture_default_str();
+  cmd->add_flag("--fixed-routes", o.fixed_routes,
+                "Never route around a silent next hop (XBee 802.15.4 firmware: fixed DH/DL)");
   cmd->add_option("--queue", o.queue, "Store-and-forward queue per station")->capture_default_str();
   cmd->add_option("--guard-ms", o.guard_ms,
                   "Real-time guard for DDS delivery before air decisions (0: relay default)");
