@@ -58,6 +58,15 @@ std::optional<RouteChange> RouteTable::update(Direction d, TimeNs now_ns) {
   return change;
 }
 
+std::optional<TimeNs> RouteTable::next_probe_ns(Direction d) const {
+  const Side& s = side(d);
+  for (const Hop& h : s.hops) {
+    if (s.current >= 0 && h.index == s.current) break;  // as choose(): only nearer hops
+    if (!h.up && h.alive) return s.next_probe_ns;
+  }
+  return std::nullopt;
+}
+
 std::optional<HopChoice> RouteTable::choose(Direction d, TimeNs now_ns) {
   Side& s = side(d);
   if (s.hops.empty()) return std::nullopt;

@@ -42,7 +42,9 @@ class RouteTable {
 
   [[nodiscard]] int current(Direction d) const { return side(d).current; }
   [[nodiscard]] bool has_candidates(Direction d) const { return !side(d).hops.empty(); }
-  [[nodiscard]] TimeNs next_probe_ns(Direction d) const { return side(d).next_probe_ns; }
+  // When the next probe is due; std::nullopt when no hop could be probed (every hop that is
+  // down has lost its liveliness: only its return, through set_alive, brings a route back).
+  [[nodiscard]] std::optional<TimeNs> next_probe_ns(Direction d) const;
   [[nodiscard]] std::vector<int> candidates(Direction d) const;
   [[nodiscard]] bool is_up(Direction d, int index) const;
 

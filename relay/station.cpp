@@ -368,9 +368,12 @@ void Station::try_start_frame(TimeNs now_ns) {
         note_queue_depth(now_ns);
         continue;
       }
-      // Every hop is down: hold the queue (store and forward) until the next probe.
-      kick_pending_ = true;
-      schedule(std::max(now_ns + 1, routes_.next_probe_ns(d)), Ev::mac_kick, 0);
+      // Every hop is down: hold the queue (store and forward) until the next probe, or, when
+      // every hop lost its liveliness, until one returns (set_neighbour_alive kicks the MAC).
+      if (const auto probe = routes_.next_probe_ns(d)) {
+        kick_pending_ = true;
+        schedule(std::max(now_ns + 1, *probe), Ev::mac_kick, 0);
+      }
       return;
     }
     InFlight f;

@@ -75,9 +75,9 @@ TEST(RouteTable, WhenEveryHopIsDownItWaitsForProbes) {
   EXPECT_FALSE(t.choose(Direction::uplink, 10));  // hold the queue
   EXPECT_TRUE(t.has_candidates(Direction::uplink));
   // Probes alternate between the down hops.
-  auto a = t.choose(Direction::uplink, t.next_probe_ns(Direction::uplink));
+  auto a = t.choose(Direction::uplink, *t.next_probe_ns(Direction::uplink));
   ASSERT_TRUE(a);
-  auto b = t.choose(Direction::uplink, t.next_probe_ns(Direction::uplink));
+  auto b = t.choose(Direction::uplink, *t.next_probe_ns(Direction::uplink));
   ASSERT_TRUE(b);
   EXPECT_TRUE(a->probe && b->probe);
   EXPECT_NE(a->index, b->index);

@@ -371,3 +371,35 @@ TEST(Station, CorruptionTheFcsMissesIsCaughtByTheSurfaceCrc) {
 
 }  // namespace
 }  // namespace ridanet::relay
+
+namespace ridanet::relay {
+namespace {
+
+// With every next hop's liveliness lost there is nothing to probe: the station holds its queue
+// and sleeps (no event) until a neighbour's liveliness returns, then sends at once. (It used to
+// reschedule its MAC 1 ns ahead for ever: a host spinning at 100 % CPU.)
+TEST(Station, AllHopsWithoutLivelinessHoldTheQueueWithoutSpinning) {
+  auto cfgs = two_stations();
+  Station bha(cfgs[0]);
+  Recorder rb;
+  bha.set_neighbour_alive(1, false, 0);
+  ASSERT_TRUE(bha.submit_uplink(0, std::vector<std::uint8_t>(40, 0x11)));
+  int steps = 0;
+  for (TimeNs t = 0; t <= 5'000'000'000 && steps < 1000; ++steps) {
+    bha.advance(t, t, rb);
+    const TimeNs next = bha.next_event_ns();
+    if (next == kNever) break;
+    t = std::max(t + 1, next);
+  }
+  EXPECT_LT(steps, 10) << "the MAC kept waking with nothing it could do";
+  EXPECT_EQ(bha.next_event_ns(), kNever);
+  EXPECT_TRUE(rb.frames.empty());
+  EXPECT_EQ(bha.counters(5'000'000'000).queue_depth, 1u);
+  bha.set_neighbour_alive(1, true, 5'000'000'000);
+  run_alone(bha, rb, 5'100'000'000);
+  ASSERT_FALSE(rb.frames.empty());
+  EXPECT_GE(rb.frames.front().start_ns, 5'000'000'000);
+}
+
+}  // namespace
+}  // namespace ridanet::relay
