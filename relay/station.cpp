@@ -155,6 +155,7 @@ void Station::on_frame_heard(const AirFrame& frame) {
     // already taken (CCAs, preamble locks) did not see it. Whether the receiver could have
     // locked onto it is decided now from the lock and transmit history.
     ++c_.rx_late;
+    if (frame.start_ns <= decided_ns_) ++c_.rx_late_decisive;
     on_rx_start(id, frame.start_ns);
   } else {
     schedule(frame.start_ns, Ev::rx_start, id);
@@ -267,7 +268,10 @@ void Station::advance(TimeNs now_ns, TimeNs settled_until_ns, StationSink& sink)
     if (e.kind == Ev::ack_timeout) limit -= config_.ack_decision_extra_ns;
     if (e.at_ns > limit) break;
     events_.pop();
-    if (needs_settlement(e.kind)) processed_ns_ = std::max(processed_ns_, e.at_ns);
+    if (needs_settlement(e.kind)) {
+      processed_ns_ = std::max(processed_ns_, e.at_ns);
+      decided_ns_ = std::max(decided_ns_, e.at_ns);
+    }
     handle(e, sink);
     for (const StationEvent& pe : pending_events_) sink.event(pe);
     pending_events_.clear();

@@ -115,7 +115,11 @@ struct StationCounters {
   std::uint64_t rx_receiver_busy = 0;  // arrived while locked on another frame
   std::uint64_t heard = 0;             // frames handed in strong enough to lock onto
   std::uint64_t rx_late = 0;           // ... of them handed in after their start was settled
-  std::uint64_t rx_malformed = 0;      // PSDU > 127 octets or airtime not its length: ignored
+  // ... and after an air decision (CCA, lock, reception, ACK timeout) at or after their start
+  // had been taken: only these can have changed an outcome. A late frame with no decision
+  // since its start is handled exactly as if it had come in time.
+  std::uint64_t rx_late_decisive = 0;
+  std::uint64_t rx_malformed = 0;  // PSDU > 127 octets or airtime not its length: ignored
   std::uint64_t acks_rx = 0;
   // Simulation truth, not something a radio can know: ACKs accepted (sequence matched) that
   // were sent by a station other than the addressed next hop. 802.15.4 ACKs carry no address.
@@ -267,7 +271,8 @@ class Station {
   ForwardingQueue queue_;
   std::priority_queue<Event, std::vector<Event>, std::greater<>> events_;
   std::uint64_t order_ = 0;
-  TimeNs processed_ns_ = std::numeric_limits<TimeNs>::min();  // last decided model time
+  TimeNs processed_ns_ = std::numeric_limits<TimeNs>::min();  // settled (decided or idle) up to
+  TimeNs decided_ns_ = std::numeric_limits<TimeNs>::min();    // latest air decision taken
 
   std::deque<Heard> heard_;
   std::uint64_t heard_front_id_ = 0;

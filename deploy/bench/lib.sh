@@ -94,6 +94,7 @@ st = {x["station_id"]: x for x in s["stations"]}
 # Late frames out of the frames heard: the stations' own counters (summary "fidelity").
 fid = s.get("fidelity", {})
 late_sum = fid.get("frames_late", 0); heard = fid.get("frames_heard", 0)
+decisive = fid.get("frames_late_decisive", 0)
 # Samples: CPU over the steady part (after all matched + 1 s, to the last sample), RSS peak.
 rows = [l.strip().split(",") for l in open(d + ".samples.csv")][1:]
 rows = [(float(a), int(b), int(c), int(e), float(g)) for a, b, c, e, g in rows]
@@ -117,7 +118,7 @@ res = dict(name=name, stations=n, processes=procs, dds=run["dds"], time_scale=ru
            duration_s=dur, startup_to_all_matched_s=run.get("startup_to_all_matched_s"),
            sent=s["sent"], delivered=s["delivered"], missing=s["missing"], in_flight=s["in_flight"],
            goodput_bps=s["goodput_bps"], offered_bps=s.get("offered_bps"),
-           latency_ms=s["latency_ms"], rx_late=late_sum, frames_heard=heard,
+           latency_ms=s["latency_ms"], rx_late=late_sum, rx_late_decisive=decisive, frames_heard=heard,
            rx_late_share=(late_sum / heard if heard else None),
            cpu_pct_of_one_core=cpu_pct, cpu_pct_per_station=cpu_pct / n,
            rss_total_peak_mb=rss_peak_kb / 1024, rss_per_station_mb=rss_peak_kb / 1024 / n,
@@ -129,7 +130,8 @@ print(f"{name}: {n} stations in {procs} processes ({run['dds']}, time scale {run
 print(f"  sent {s['sent']} delivered {s['delivered']} missing {s['missing']} in_flight {s['in_flight']} "
       f"goodput {s['goodput_bps']:.0f} b/s latency p50/p99/max {s['latency_ms']['p50']:.2f}/"
       f"{s['latency_ms']['p99']:.2f}/{s['latency_ms']['max']:.2f} ms (model time)")
-print(f"  rx_late {late_sum} of {heard} candidate frames heard ({100*res['rx_late_share'] if heard else float('nan'):.1f} %)")
+print(f"  rx_late {late_sum} of {heard} candidate frames heard ({100*res['rx_late_share'] if heard else float('nan'):.1f} %), "
+      f"{decisive} of them after a decision they could change ({100*decisive/heard if heard else float('nan'):.2f} %)")
 print(f"  CPU {cpu_pct:.1f} % of one core in total, {cpu_pct/n:.2f} % per station (steady part); "
       f"RSS peak {rss_peak_kb/1024:.1f} MB total, {rss_peak_kb/1024/n:.2f} MB per station, "
       f"{rss_peak_kb/1024/procs:.1f} MB per process; load1 during run {min(loads):.2f}..{max(loads):.2f}")

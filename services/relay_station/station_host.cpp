@@ -241,20 +241,47 @@ struct StationHost::Impl {
 
   std::atomic<bool> stop{false};
 
+  // How late the loop woke for its own deadlines (timer expiry to running again): with the DDS
+  // delivery it is what a frame's lateness is made of (docs/station.md, "Settlement").
+  struct WakeLag {
+    static constexpr int64_t kBin_ns = 10'000;  // 10 us bins up to 50 ms, then one overflow bin
+    std::vector<uint64_t> bins = std::vector<uint64_t>(5001, 0);
+    uint64_t count = 0;
+    int64_t max_ns = 0;
+    void add(int64_t ns) {
+      ++count;
+      max_ns = std::max(max_ns, ns);
+      bins[static_cast<std::size_t>(std::clamp<int64_t>(ns / kBin_ns, 0, 5000))]++;
+    }
+    [[nodiscard]] double quantile_us(double q) const {
+      const auto target = static_cast<uint64_t>(q * static_cast<double>(count));
+      uint64_t seen = 0;
+      for (std::size_t i = 0; i < bins.size(); ++i) {
+        seen += bins[i];
+        if (seen > target) return static_cast<double>((i + 1) * kBin_ns) * 1e-3;
+      }
+      return static_cast<double>(max_ns) * 1e-3;
+    }
+  } lag;
+
   // One line per station for the run folder's log (the same numbers go out on sim/).
   void log_final(TimeNs model_now) {
+    fmt::print(stderr,
+               "host wake lag: {} timed wakes, p50 < {:.0f} us, p99 < {:.0f} us, max {:.0f} us\n",
+               lag.count, lag.quantile_us(0.5), lag.quantile_us(0.99),
+               static_cast<double>(lag.max_ns) * 1e-3);
     for (auto& h : stations) {
       const auto st = h->make_stats(model_now);
       fmt::print(stderr,
                  "station {} final at {:.3f} s: tx {} rx_ok {} fcs_err {} acks {} retries {} "
                  "cca_fail {} drop_full {} drop_retry {} fwd {} queue {} next_hop {} routes {} "
-                 "per {:.4f} charge {:.3f} mAh heard {} rx_late {}\n",
+                 "per {:.4f} charge {:.3f} mAh heard {} rx_late {} decisive {}\n",
                  st.station_id, static_cast<double>(model_now) * 1e-9, st.frames_tx,
                  st.frames_rx_ok, st.frames_rx_fcs_error, st.acks_rx, st.retries, st.cca_failures,
                  st.drops_queue_full, st.drops_retry_exhausted, st.forwarded, st.queue_depth,
                  static_cast<int64_t>(st.next_hop == UINT32_MAX ? -1 : st.next_hop),
                  st.route_changes, st.per_measured, st.charge_used_mah, st.frames_heard,
-                 st.frames_rx_late);
+                 st.frames_rx_late, st.frames_rx_late_decisive);
       if (h->accounting) {
         const auto a = h->accounting->stats(model_now);
         fmt::print(stderr,
@@ -356,13 +383,14 @@ struct StationHost::Impl {
         if (h->replica) wake = std::min(wake, clock.monotonic_for(h->replica->next_ready_ns()));
       }
       std::unique_lock lk(mu);
-      cv.wait_until(lk, steady_at(wake), [&] {
+      const bool woken = cv.wait_until(lk, steady_at(wake), [&] {
         if (stop) return true;
         for (auto& h : stations)
           if (!h->inbox.empty() || !h->alive_events.empty() || !h->downlink_inbox.empty())
             return true;
         return control && control->state == RunState::RUN_STOPPING;
       });
+      if (!woken && wake > mono) lag.add(monotonic_ns() - wake);
     }
     // 3. Final report: the frozen state at the stop, repeated until the launcher ends us, so a
     // late reader still gets it (keep-last 1, reliable).

@@ -21,6 +21,7 @@ StationStats to_station_stats(const relay::StationConfig& cfg, const relay::Stat
   s.frames_rx_fcs_error = c.rx_fcs_error;
   s.frames_heard = c.heard;
   s.frames_rx_late = c.rx_late;
+  s.frames_rx_late_decisive = c.rx_late_decisive;
   s.acks_rx = c.acks_rx;
   s.retries = c.retries;
   s.cca_failures = drops(c, relay::DropReason::channel_access_failure);

@@ -196,22 +196,25 @@ TEST(MeasureView, NoStreamYetIsSaid) {
 TEST(MeasureView, LateFramesAreSummedAndFlaggedInTheView) {
   auto a = station(0, 0, 0.1);
   a.stats.frames_heard = 900;
-  a.stats.frames_rx_late = 9;
+  a.stats.frames_rx_late = 12;
+  a.stats.frames_rx_late_decisive = 9;
   auto b = station(1, 0, 0.1);
   b.stats.frames_heard = 100;
-  b.stats.frames_rx_late = 1;
+  b.stats.frames_rx_late = 3;
+  b.stats.frames_rx_late_decisive = 1;
   const std::vector<StationView> views = {a, b};
   const auto f = fidelity(views);
   EXPECT_EQ(f.frames_heard, 1000u);
-  EXPECT_EQ(f.frames_late, 10u);
+  EXPECT_EQ(f.frames_late, 15u);
+  EXPECT_EQ(f.frames_late_decisive, 10u);
   EXPECT_DOUBLE_EQ(f.late_share(), 0.01);
   const auto j = summary_json({stream(1, 10, 10, 0, 0)}, views, 1.0);
-  EXPECT_EQ(j.at("fidelity").at("frames_late").get<uint64_t>(), 10u);
+  EXPECT_EQ(j.at("fidelity").at("frames_late_decisive").get<uint64_t>(), 10u);
   EXPECT_NE(render_view({stream(1, 10, 10, 0, 0)}, views, 1.0).find("10 of 1000 frames heard"),
             std::string::npos);
-  // Nothing late: no fidelity warning in the view.
-  a.stats.frames_rx_late = 0;
-  b.stats.frames_rx_late = 0;
+  // Late but never after a decision: no fidelity warning in the view.
+  a.stats.frames_rx_late_decisive = 0;
+  b.stats.frames_rx_late_decisive = 0;
   EXPECT_EQ(render_view({stream(1, 10, 10, 0, 0)}, {a, b}, 1.0).find("fidelity"),
             std::string::npos);
 }

@@ -26,6 +26,7 @@ nlohmann::json station_json(const StationView& v) {
       {"frames_rx_fcs_error", s.frames_rx_fcs_error},
       {"frames_heard", s.frames_heard},
       {"frames_rx_late", s.frames_rx_late},
+      {"frames_rx_late_decisive", s.frames_rx_late_decisive},
       {"acks_rx", s.acks_rx},
       {"retries", s.retries},
       {"cca_failures", s.cca_failures},
@@ -75,6 +76,7 @@ Fidelity fidelity(const std::vector<StationView>& stations) {
   for (const auto& v : stations) {
     f.frames_heard += v.stats.frames_heard;
     f.frames_late += v.stats.frames_rx_late;
+    f.frames_late_decisive += v.stats.frames_rx_late_decisive;
   }
   return f;
 }
@@ -147,11 +149,11 @@ std::string render_view(const std::vector<StreamStats>& streams, std::vector<Sta
   const auto e = end_to_end(streams, stations);
   out += fmt::format("stations: retries {}, route changes {}\n", e.station_retries,
                      e.station_route_changes);
-  if (const auto f = fidelity(stations); f.frames_late > 0) {
+  if (const auto f = fidelity(stations); f.frames_late_decisive > 0) {
     out += fmt::format(
-        "fidelity: {} of {} frames heard ({:.2f} %) arrived after decisions they should have "
-        "influenced; CCA and collision outcomes are approximate (run slower: --time-scale < 1)\n",
-        f.frames_late, f.frames_heard, 100.0 * f.late_share());
+        "fidelity: {} of {} frames heard ({:.2f} %) arrived after decisions they could have "
+        "changed; CCA and collision outcomes are approximate (run slower: --time-scale < 1)\n",
+        f.frames_late_decisive, f.frames_heard, 100.0 * f.late_share());
   }
   const auto check = check_accounting(streams);
   if (check.ok()) {
@@ -205,6 +207,7 @@ nlohmann::json summary_json(const std::vector<StreamStats>& streams,
   const auto f = fidelity(stations);
   j["fidelity"] = {{"frames_heard", f.frames_heard},
                    {"frames_late", f.frames_late},
+                   {"frames_late_decisive", f.frames_late_decisive},
                    {"late_share", f.late_share()}};
   j["accounting"] = {{"balanced", check.balanced},
                      {"undetected_zero", check.no_undetected_corruption},

@@ -48,16 +48,20 @@ struct EndToEnd {
 
 using station::kNoNextHop;
 
-// How faithful the run was to the model: frames the stations could lock onto, and those that
-// reached a station after the decisions they should have influenced had been taken (CCA,
-// preamble lock). 0 late = the run is the model's; otherwise collisions and CCA outcomes are
-// approximate, and running slower (--time-scale < 1) shrinks the delivery delay in model time.
+// How faithful the run was to the model: frames the stations could lock onto; those that
+// reached a station after their start had been settled (late); and of those, the ones that came
+// after an air decision at or after their start (CCA, preamble lock, reception, ACK timeout),
+// which they might have changed (decisive). 0 decisive = the run is the model's; otherwise
+// collisions and CCA outcomes are approximate, and running slower (--time-scale < 1) shrinks
+// the delivery delay in model time.
 struct Fidelity {
   uint64_t frames_heard = 0;
   uint64_t frames_late = 0;
+  uint64_t frames_late_decisive = 0;
   [[nodiscard]] double late_share() const {
-    return frames_heard == 0 ? 0.0
-                             : static_cast<double>(frames_late) / static_cast<double>(frames_heard);
+    return frames_heard == 0
+               ? 0.0
+               : static_cast<double>(frames_late_decisive) / static_cast<double>(frames_heard);
   }
 };
 Fidelity fidelity(const std::vector<StationView>& stations);
@@ -75,7 +79,7 @@ std::string render_view(const std::vector<StreamStats>& streams, std::vector<Sta
 // `undetected_corrupted`, `duplicates`, `goodput_bps`, `latency_ms` {p50,p99,max}, `stations`
 // [per-station counters], plus `offered_bps`, `loss_pct`, `retries`, `route_changes`,
 // `streams` [per stream], `accounting` {balanced, undetected_zero, problems} and `fidelity`
-// {frames_heard, frames_late, late_share}.
+// {frames_heard, frames_late, frames_late_decisive, late_share}.
 nlohmann::json summary_json(const std::vector<StreamStats>& streams,
                             std::vector<StationView> stations, double elapsed_s);
 
