@@ -77,6 +77,18 @@ bool Station::needs_settlement(Ev kind) {
   return true;
 }
 
+bool Station::stale(const Event& e) const {
+  switch (e.kind) {
+    case Ev::cca_end:
+    case Ev::tx_end:
+      return e.ref != mac_token_ || !in_flight_;
+    case Ev::ack_timeout:
+      return e.ref != mac_token_ || !in_flight_ || !in_flight_->awaiting_ack;
+    default:
+      return false;
+  }
+}
+
 void Station::schedule(TimeNs at_ns, Ev kind, std::uint64_t ref) {
   events_.push(Event{at_ns, kind, order_++, ref});
 }
@@ -264,6 +276,12 @@ void Station::advance(TimeNs now_ns, TimeNs settled_until_ns, StationSink& sink)
   pending_events_.clear();
   while (!events_.empty()) {
     const Event e = events_.top();
+    if (stale(e)) {
+      // A MAC step that was cancelled (an ACK came before its timeout): nothing to decide, so
+      // it must not hold back the events behind it for a settlement it does not need.
+      events_.pop();
+      continue;
+    }
     TimeNs limit = needs_settlement(e.kind) ? settled_until_ns : now_ns;
     if (e.kind == Ev::ack_timeout) limit -= config_.ack_decision_extra_ns;
     if (e.at_ns > limit) break;

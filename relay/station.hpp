@@ -238,6 +238,8 @@ class Station {
   };
 
   static bool needs_settlement(Ev kind);
+  // A MAC event its token no longer matches (cancelled): handle() would ignore it.
+  [[nodiscard]] bool stale(const Event& e) const;
   void schedule(TimeNs at_ns, Ev kind, std::uint64_t ref);
   void handle(const Event& e, StationSink& sink);
   bool submit(Direction d, TimeNs now_ns, std::vector<std::uint8_t> payload);

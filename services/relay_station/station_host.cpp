@@ -29,6 +29,15 @@ SteadyNs steady_at(int64_t monotonic) {
 
 constexpr double kGaussToMicrotesla = 100.0;  // 1 G = 1e-4 T
 
+// HostOptions::ack_slack_real_s in model time (its comment gives the rule).
+TimeNs ack_slack_model_ns(double slack_real_s, double time_scale) {
+  constexpr double kAutoSlack_s = 0.005;
+  constexpr TimeNs kSlowCap_ns = 300'000;  // under the 320 us from timeout to the first retry
+  if (slack_real_s >= 0.0) return static_cast<TimeNs>(slack_real_s * 1e9 * time_scale);
+  const auto ns = static_cast<TimeNs>(kAutoSlack_s * 1e9 * time_scale);
+  return time_scale < 1.0 ? std::min(ns, kSlowCap_ns) : ns;
+}
+
 }  // namespace
 
 struct StationHost::Impl {
@@ -133,10 +142,9 @@ struct StationHost::Impl {
 
   void setup(std::vector<relay::StationConfig> hosted) {
     for (auto& cfg : hosted) {
-      // Slack in model time; the launcher's time scale is known only at the start, so take the
-      // larger of the two (more settlement is always safe).
-      cfg.ack_decision_extra_ns =
-          static_cast<TimeNs>(opt.ack_slack_real_s * 1e9 * std::max(1.0, opt.time_scale));
+      // Slack in model time at the run's time scale (ridanet up passes --time-scale; a
+      // run-control start with another scale only changes how much real lag it covers).
+      cfg.ack_decision_extra_ns = ack_slack_model_ns(opt.ack_slack_real_s, opt.time_scale);
       auto h = std::make_unique<Hosted>();
       h->host = this;
       h->cfg = std::move(cfg);

@@ -27,12 +27,14 @@ struct HostOptions {
   // than 4 ms (retries on 70 dB-margin hops); 20 ms removed them. It delays decisions in real
   // time only; model-time results do not depend on it.
   double guard_real_s = 0.020;
-  // Extra real time an ACK-timeout decision waits on top of the guard, so an ACK from a host
-  // that fell behind by up to this much is still seen. It is not free: the retry or next frame
-  // the timeout releases is then published this much later than its model start, so every
-  // other station hears it late (rx_late) and its CCAs miss it. 0 keeps every frame inside the
-  // 192 us turnaround lookahead; run slower (time_scale < 1) on a loaded machine instead.
-  double ack_slack_real_s = 0.0;
+  // Extra real time an ACK-timeout decision waits on top of the guard, so that an ACK from a
+  // host that woke late is still seen (without it, real-time runs on this 2-core machine showed
+  // spurious retries on 70 dB-margin hops: 23 in 20 s for the main job; 0 with 5 ms). It is
+  // not free: the retry the timeout releases starts 320 us after it at the soonest (XBee RN = 0:
+  // no backoff, CCA, turnaround), so slack beyond that makes the retry heard late. Negative =
+  // automatic: 5 ms at real time or faster; below real time, where the ACK wait itself covers
+  // 864 us / time scale of lag, 5 ms but no more than 300 us of model time.
+  double ack_slack_real_s = -1.0;
   double stats_period_s = 0.5;
   // BHA: send the synthetic stream (relay/synthetic_source.hpp); surface: account for it.
   bool synthetic_source = true;
