@@ -40,9 +40,12 @@ SweepRow failed_row(std::string value, int rc) {
 std::vector<SweepRow> hop_rows() {
   // Goodput falling with hops like the thesis' multi-hop figures (27.0 / 10.9 / 5.78 kb/s for
   // DigiMesh on S1 hardware, DESIGN.md); loss rising. Values are inputs, not results.
-  return {ok_row("1", 5000, 4990, 0.2004008016032064, 27000.0, 6.5, 12.25, 3),
-          ok_row("6", 5000, 4700, 6.0, 5780.0, 48.0, 140.5, 250), failed_row("4", 2),
-          ok_row("3", 5000, 4900, 2.0, 10900.0, 20.0, 55.0, 80)};
+  std::vector<SweepRow> rows = {ok_row("1", 5000, 4990, 0.2004008016032064, 27000.0, 6.5, 12.25, 3),
+                                ok_row("6", 5000, 4700, 6.0, 5780.0, 48.0, 140.5, 250),
+                                failed_row("4", 2),
+                                ok_row("3", 5000, 4900, 2.0, 10900.0, 20.0, 55.0, 80)};
+  rows[3].late_pct = 0.125;  // one point not exactly the model's
+  return rows;
 }
 
 // (attribute value of `attr`) for every element of `tag` with class `cls`, with its text.
@@ -96,9 +99,9 @@ TEST(SweepCsv, KnownRowsGiveKnownText) {
       "hops", {ok_row("3", 1000, 990, 0.5, 12345.5, 10.5, 20.25, 42), failed_row("6", 2)});
   EXPECT_EQ(csv,
             "hops,status,exit_code,sent,delivered,loss_pct,goodput_bps,latency_p50_ms,"
-            "latency_p99_ms,retries\n"
-            "3,ok,0,1000,990,0.5,12345.5,10.5,20.25,42\n"
-            "6,failed,2,,,,,,,\n");
+            "latency_p99_ms,retries,late_pct\n"
+            "3,ok,0,1000,990,0.5,12345.5,10.5,20.25,42,0\n"
+            "6,failed,2,,,,,,,,\n");
 }
 
 TEST(SweepCsv, RoundTripsEveryField) {
@@ -118,6 +121,7 @@ TEST(SweepCsv, RoundTripsEveryField) {
     EXPECT_EQ(back[i].latency_p50_ms, rows[i].latency_p50_ms);
     EXPECT_EQ(back[i].latency_p99_ms, rows[i].latency_p99_ms);
     EXPECT_EQ(back[i].retries, rows[i].retries);
+    EXPECT_EQ(back[i].late_pct, rows[i].late_pct);
   }
 }
 
@@ -125,7 +129,7 @@ TEST(SweepCsv, BadInputNamesLineAndField) {
   try {
     parse_sweep_csv(
         "hops,status,exit_code,sent,delivered,loss_pct,goodput_bps,latency_p50_ms,"
-        "latency_p99_ms,retries\n3,ok,0,1000,990,zero,1,1,1,1\n");
+        "latency_p99_ms,retries,late_pct\n3,ok,0,1000,990,zero,1,1,1,1,0\n");
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
@@ -141,7 +145,9 @@ TEST(SweepRowFromSummary, ReadsTheUpSummaryKeys) {
     "undetected_corrupted": 0, "duplicates": 0, "goodput_bps": 11000.5,
     "latency_ms": {"p50": 9.5, "p99": 31.0, "max": 40.0},
     "stations": [{"station_id": 0, "retries": 5}, {"station_id": 1, "retries": 7},
-                 {"station_id": 2, "retries": 0}]})");
+                 {"station_id": 2, "retries": 0}],
+    "fidelity": {"frames_heard": 1000, "frames_late": 4, "frames_late_decisive": 2,
+                 "late_share": 0.002}})");
   const auto r = row_from_summary("4", 0, j);
   EXPECT_TRUE(r.ok);
   EXPECT_EQ(r.sent, 1000u);
@@ -151,6 +157,7 @@ TEST(SweepRowFromSummary, ReadsTheUpSummaryKeys) {
   EXPECT_DOUBLE_EQ(r.latency_p50_ms, 9.5);
   EXPECT_DOUBLE_EQ(r.latency_p99_ms, 31.0);
   EXPECT_EQ(r.retries, 12u);
+  EXPECT_DOUBLE_EQ(r.late_pct, 0.2);
   auto broken = j;
   broken.erase("delivered");
   try {

@@ -236,11 +236,11 @@ void run(const SweepOptions& o) {
     if (row.ok)
       std::fprintf(stderr,
                    "  ok: sent %llu, delivered %llu, loss %.2f %%, goodput %.2f kb/s, p50 %.1f "
-                   "ms, p99 %.1f ms, retries %llu\n",
+                   "ms, p99 %.1f ms, retries %llu, decisive-late frames %.2f %%\n",
                    static_cast<unsigned long long>(row.sent),
                    static_cast<unsigned long long>(row.delivered), row.loss_pct,
                    row.goodput_bps / 1000.0, row.latency_p50_ms, row.latency_p99_ms,
-                   static_cast<unsigned long long>(row.retries));
+                   static_cast<unsigned long long>(row.retries), row.late_pct);
     else if (rc != 0)
       std::fprintf(stderr, "  FAILED: exit code %d (see %s)\n", rc, log.c_str());
     rows.push_back(row);

@@ -13,7 +13,8 @@ namespace ridanet::cli {
 namespace {
 
 constexpr const char* kCsvFields =
-    "status,exit_code,sent,delivered,loss_pct,goodput_bps,latency_p50_ms,latency_p99_ms,retries";
+    "status,exit_code,sent,delivered,loss_pct,goodput_bps,latency_p50_ms,latency_p99_ms,retries,"
+    "late_pct";
 
 // Plot geometry (pixels): the data area and the whole picture.
 constexpr double kWidth = 760, kHeight = 440;
@@ -115,6 +116,10 @@ SweepRow row_from_summary(const std::string& value, int exit_code, const nlohman
   } else if (summary.contains("retries") && summary["retries"].is_number()) {
     r.retries = summary["retries"].get<uint64_t>();
   }
+  // Runs from before the stations counted late frames have no fidelity block: 0.
+  if (summary.contains("fidelity") && summary["fidelity"].is_object() &&
+      summary["fidelity"].contains("late_share") && summary["fidelity"]["late_share"].is_number())
+    r.late_pct = 100.0 * summary["fidelity"]["late_share"].get<double>();
   return r;
 }
 
@@ -130,11 +135,11 @@ std::string sweep_csv(const std::string& variable, const std::vector<SweepRow>& 
       throw std::runtime_error(
           fmt::format("sweep CSV: value `{}` contains a comma, quote or newline", r.value));
     if (r.ok)
-      out +=
-          fmt::format("{},ok,{},{},{},{},{},{},{},{}\n", r.value, r.exit_code, r.sent, r.delivered,
-                      r.loss_pct, r.goodput_bps, r.latency_p50_ms, r.latency_p99_ms, r.retries);
+      out += fmt::format("{},ok,{},{},{},{},{},{},{},{},{}\n", r.value, r.exit_code, r.sent,
+                         r.delivered, r.loss_pct, r.goodput_bps, r.latency_p50_ms, r.latency_p99_ms,
+                         r.retries, r.late_pct);
     else
-      out += fmt::format("{},failed,{},,,,,,,\n", r.value, r.exit_code);
+      out += fmt::format("{},failed,{},,,,,,,,\n", r.value, r.exit_code);
   }
   return out;
 }
@@ -195,6 +200,7 @@ std::vector<SweepRow> parse_sweep_csv(const std::string& text, std::string* vari
       r.latency_p50_ms = num(7);
       r.latency_p99_ms = num(8);
       r.retries = count(9);
+      r.late_pct = num(10);
     }
     rows.push_back(r);
   }

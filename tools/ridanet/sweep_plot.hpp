@@ -22,6 +22,9 @@ struct SweepRow {
   double latency_p50_ms = 0.0;
   double latency_p99_ms = 0.0;
   uint64_t retries = 0;  // summed over the stations of the run
+  // Frames heard after a decision they could have changed, % of frames heard (summary
+  // fidelity.late_share): above 0 the point is not exactly the model's.
+  double late_pct = 0.0;
 };
 
 // A row from a run's summary (`ridanet up --summary`); throws std::runtime_error naming the
@@ -29,7 +32,8 @@ struct SweepRow {
 SweepRow row_from_summary(const std::string& value, int exit_code, const nlohmann::json& summary);
 
 // CSV, header first: `<variable>,status,exit_code,sent,delivered,loss_pct,goodput_bps,
-// latency_p50_ms,latency_p99_ms,retries`; status is `ok` or `failed` (numbers left empty).
+// latency_p50_ms,latency_p99_ms,retries,late_pct`; status is `ok` or `failed` (numbers left
+// empty).
 std::string sweep_csv(const std::string& variable, const std::vector<SweepRow>& rows);
 // Reads what sweep_csv wrote; throws std::runtime_error naming the line and field.
 std::vector<SweepRow> parse_sweep_csv(const std::string& text, std::string* variable = nullptr);
