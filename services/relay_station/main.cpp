@@ -63,8 +63,8 @@ int main(int argc, char** argv) {
   app.add_option("--guard-ms", guard_ms, "Real-time guard for DDS delivery")->capture_default_str();
   app.add_option("--ack-slack-ms", ack_slack_ms,
                  "Extra real time an ACK timeout waits for a late ACK (frames it releases are then "
-                 "heard late); negative = automatic: 5 ms, at most 0.3 ms of model time when "
-                 "slower than real time")
+                 "heard late); negative = automatic: 5 ms at real time, 0 slower than real "
+                 "time")
       ->capture_default_str();
   app.add_option("--stats-period-s", opt.stats_period_s)->capture_default_str();
   app.add_option("--autostart-after-s", opt.autostart_after_s,

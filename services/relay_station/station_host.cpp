@@ -32,10 +32,8 @@ constexpr double kGaussToMicrotesla = 100.0;  // 1 G = 1e-4 T
 // HostOptions::ack_slack_real_s in model time (its comment gives the rule).
 TimeNs ack_slack_model_ns(double slack_real_s, double time_scale) {
   constexpr double kAutoSlack_s = 0.005;
-  constexpr TimeNs kSlowCap_ns = 300'000;  // under the 320 us from timeout to the first retry
   if (slack_real_s >= 0.0) return static_cast<TimeNs>(slack_real_s * 1e9 * time_scale);
-  const auto ns = static_cast<TimeNs>(kAutoSlack_s * 1e9 * time_scale);
-  return time_scale < 1.0 ? std::min(ns, kSlowCap_ns) : ns;
+  return time_scale < 1.0 ? 0 : static_cast<TimeNs>(kAutoSlack_s * 1e9 * time_scale);
 }
 
 }  // namespace

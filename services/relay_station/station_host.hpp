@@ -32,8 +32,8 @@ struct HostOptions {
   // spurious retries on 70 dB-margin hops: 23 in 20 s for the main job; 0 with 5 ms). It is
   // not free: the retry the timeout releases starts 320 us after it at the soonest (XBee RN = 0:
   // no backoff, CCA, turnaround), so slack beyond that makes the retry heard late. Negative =
-  // automatic: 5 ms at real time or faster; below real time, where the ACK wait itself covers
-  // 864 us / time scale of lag, 5 ms but no more than 300 us of model time.
+  // automatic: 5 ms at real time or faster; 0 below real time, where the ACK wait itself
+  // covers 864 us / time scale of lag and the retry's 320 us are worth as much more.
   double ack_slack_real_s = -1.0;
   double stats_period_s = 0.5;
   // BHA: send the synthetic stream (relay/synthetic_source.hpp); surface: account for it.

@@ -495,9 +495,8 @@ void add_up_command(CLI::App& app) {
   cmd->add_option("--guard-ms", o.guard_ms,
                   "Real-time guard for DDS delivery before air decisions (0: relay default)");
   cmd->add_option("--ack-slack-ms", o.ack_slack_ms,
-                  "Extra real time an ACK timeout waits for a late ACK (default: automatic, 5 ms, "
-                  "at most 0.3 ms of model time below real time); frames it releases are heard "
-                  "late by that much");
+                  "Extra real time an ACK timeout waits for a late ACK (default: automatic, 5 ms "
+                  "at real time, 0 slower); frames it releases are heard late by that much");
   cmd->add_flag("--force", o.force, "Run even if the link budget says the chain cannot connect");
   cmd->add_flag("--quiet", o.quiet, "No live view");
   cmd->callback([] { run_up(o); });
