@@ -138,6 +138,12 @@ void print_table(const Scenario& s, const ChainBudget& c) {
       c.packets_per_s, c.required_bps, c.capacity_bps, c.radio_capacity_bps, c.uart_capacity_bps,
       c.headroom, c.end_to_end_delivery,
       c.carries_stream ? "CARRIES the stream" : "does NOT carry the stream");
+  // The radio capacity assumes air reused every 3 hops; stations that hear further (as in low-
+  // loss pipe) share more air, and relays lose channel access to a BHA that never backs off.
+  // 9.14 m in 5" pipe, 3 hops: 48.2 kb/s here, loss-free only up to ~28 kb/s in the model.
+  std::printf(
+      "(chain capacity is an upper bound; the MAC model's own answer for this string: "
+      "`ridanet up --air virtual` with the same flags and --rate-hz)\n");
 }
 }  // namespace
 
