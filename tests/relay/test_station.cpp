@@ -289,11 +289,6 @@ TEST(Station, FramesLaterThanTheLookaheadAreCountedAndStillReceived) {
   EXPECT_EQ(st.delivered, 15u);  // a light stream: no CCA ever needed the late frames
 }
 
-}  // namespace
-}  // namespace ridanet::relay
-
-namespace ridanet::relay {
-namespace {
 
 TEST(Station, GarbageFromTheAirNeverCrashesAndIsCounted) {
   auto cfgs = two_stations();
@@ -331,11 +326,6 @@ TEST(Station, GarbageFromTheAirNeverCrashesAndIsCounted) {
   EXPECT_TRUE(rs.delivered.empty());
 }
 
-}  // namespace
-}  // namespace ridanet::relay
-
-namespace ridanet::relay {
-namespace {
 
 TEST(Station, CorruptionTheFcsMissesIsCaughtByTheSurfaceCrc) {
   // A data frame whose MAC FCS is valid but whose IMU packet was corrupted before the FCS was
@@ -369,11 +359,6 @@ TEST(Station, CorruptionTheFcsMissesIsCaughtByTheSurfaceCrc) {
   EXPECT_EQ(st.undetected_corrupted, 0u);
 }
 
-}  // namespace
-}  // namespace ridanet::relay
-
-namespace ridanet::relay {
-namespace {
 
 // With every next hop's liveliness lost there is nothing to probe: the station holds its queue
 // and sleeps (no event) until a neighbour's liveliness returns, then sends at once. (It used to
