@@ -14,4 +14,8 @@ namespace ridanet::bus::cyclone {
 // mapping. Given to dds_create_domain, which then ignores CYCLONEDDS_URI.
 std::string config_xml(const NetworkProfile& profile);
 
+// The <Tracing> element: warnings to stderr, or the categories in RIDANET_CYCLONE_TRACE to a
+// per-process file (diagnostics of discovery; see the .cpp).
+std::string tracing_xml();
+
 }  // namespace ridanet::bus::cyclone
