@@ -1,5 +1,7 @@
 #include "services/bus/fast/fast_participant.hpp"
 
+#include <fastrtps/attributes/LibrarySettingsAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fmt/format.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -11,6 +13,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 
 #include "services/bus/fast/fast_discovery_observer.hpp"
@@ -52,6 +55,25 @@ bool is_host_ipv4_address(const std::string& address) {
   return found;
 }
 
+// Fast 2.9's intraprocess delivery (a writer hands samples, heartbeats and ACKNACKs straight to
+// readers of other participants in the same process) deadlocked a process hosting many
+// participants. Measured: `ridanet up --stations 100 --stations-per-process 50 --dds fastdds`
+// hung in start-up twice out of two (0 % CPU, empty logs, 0/100 matched in 300 s); gdb showed
+// every Fast thread waiting for a mutex held by another participant's endpoint
+// (StatefulWriter::matched_reader_add, deliver_sample_to_intraprocesses,
+// intraprocess_heartbeat, process_acknack). With it off, participants of one process talk over
+// the profile's UDP transport like any others, and the same run no longer hangs.
+// Set once, after Fast has read its XML profiles (which may set library settings too).
+void disable_intraprocess_delivery() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->load_profiles();
+    eprosima::fastrtps::LibrarySettingsAttributes settings;
+    settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+  });
+}
+
 // Destructors must not throw: report what could not be deleted and go on.
 void report(const std::string& where, const char* what, const ReturnCode& rc) {
   if (!ok(rc))
@@ -69,6 +91,7 @@ FastParticipant::FastParticipant(int32_t domain_id, NetworkProfile profile)
         "{}: interface_address {} is not an IPv4 address of any interface of this host (see "
         "`ip -4 addr`); set interface_address in the network profile to one that is",
         where(), profile_.interface_address));
+  disable_intraprocess_delivery();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(domain_id_, participant_qos(domain_id_, profile_),
                                              nullptr, dds::StatusMask::none());
