@@ -12,8 +12,10 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -83,6 +85,14 @@ template <class T>
 class Reader {
  public:
   using DataHandler = std::function<void(const T&, const SampleInfo&)>;
+  // Handlers in place before the reader exists (Participant::reader's third argument), so no
+  // event is missed: matches with writers of the same process can happen while it is created.
+  struct Handlers {
+    DataHandler on_data;
+    std::function<void(const MatchStatus&)> on_match;
+    std::function<void(const LivelinessStatus&)> on_liveliness;
+    std::function<void(const DeadlineMissedStatus&)> on_deadline_missed;
+  };
 
   Reader() = default;
   // With a handler set, samples go to it (on the vendor's thread) instead of the queue.
@@ -93,6 +103,11 @@ class Reader {
   void on_liveliness(std::function<void(const LivelinessStatus&)> h) {
     std::lock_guard lk(state_->mu);
     state_->on_liveliness = std::move(h);
+  }
+  // Called on every match or unmatch of a writer (MatchStatus::last_handle says which).
+  void on_match(std::function<void(const MatchStatus&)> h) {
+    std::lock_guard lk(state_->mu);
+    state_->on_match = std::move(h);
   }
   void on_deadline_missed(std::function<void(const DeadlineMissedStatus&)> h) {
     std::lock_guard lk(state_->mu);
@@ -133,6 +148,23 @@ class Reader {
   bool wait_for_writers(int32_t n, Clock::time_point deadline) const {
     return match_->wait_for(n, deadline);
   }
+  // The partitions of the matched writer `h` (from a MatchStatus, LivelinessStatus or
+  // SampleInfo), e.g. to tell which station's air.K writer an event is about when one reader
+  // reads several partitions. Remembered once known, so it still answers after the writer is
+  // gone; nullopt while the vendor does not know it. Call it from an application thread, not
+  // from a handler (Cyclone's lookup takes the reader's locks).
+  std::optional<std::vector<std::string>> publication_partitions(const EndpointHandle& h) {
+    {
+      std::lock_guard lk(state_->mu);
+      if (auto it = state_->partitions.find(h); it != state_->partitions.end()) return it->second;
+    }
+    auto found = impl_->publication_partitions(h);
+    if (found) {
+      std::lock_guard lk(state_->mu);
+      state_->partitions.emplace(h, *found);
+    }
+    return found;
+  }
   // Samples dropped because the queue was full (only without a handler).
   uint64_t queue_overflows() const {
     std::lock_guard lk(state_->mu);
@@ -148,12 +180,14 @@ class Reader {
     std::condition_variable cv;
     DataHandler handler;
     std::function<void(const LivelinessStatus&)> on_liveliness;
+    std::function<void(const MatchStatus&)> on_match;
     std::function<void(const DeadlineMissedStatus&)> on_deadline;
     std::deque<T> queue;
     std::size_t capacity = 1 << 20;
     uint64_t overflows = 0;
     LivelinessStatus liveliness;
     DeadlineMissedStatus deadline;
+    std::map<EndpointHandle, std::vector<std::string>> partitions;
   };
   std::string topic_;
   std::shared_ptr<State> state_;
@@ -185,10 +219,15 @@ class Participant {
   }
 
   template <class T>
-  Reader<T> reader(const std::string& topic, const Qos& qos) {
+  Reader<T> reader(const std::string& topic, const Qos& qos,
+                   typename Reader<T>::Handlers handlers = {}) {
     Reader<T> r;
     r.topic_ = topic;
     r.state_ = std::make_shared<typename Reader<T>::State>();
+    r.state_->handler = std::move(handlers.on_data);
+    r.state_->on_match = std::move(handlers.on_match);
+    r.state_->on_liveliness = std::move(handlers.on_liveliness);
+    r.state_->on_deadline = std::move(handlers.on_deadline_missed);
     r.match_ = std::make_shared<MatchState>();
     detail::ReaderHandlers h;
     h.on_sample = [st = r.state_](const void* p, const SampleInfo& info) {
@@ -208,7 +247,13 @@ class Participant {
       lk.unlock();
       st->cv.notify_all();
     };
-    h.on_match = [m = r.match_](const MatchStatus& s) { m->update(s); };
+    h.on_match = [m = r.match_, st = r.state_](const MatchStatus& s) {
+      m->update(s);
+      std::unique_lock lk(st->mu);
+      auto cb = st->on_match;
+      lk.unlock();
+      if (cb) cb(s);
+    };
     h.on_liveliness = [st = r.state_](const LivelinessStatus& s) {
       std::unique_lock lk(st->mu);
       st->liveliness = s;

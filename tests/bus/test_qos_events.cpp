@@ -1,6 +1,14 @@
 // Partitions isolate (air.3 never sees air.5), liveliness is lost within its lease after
-// kill -9 of a writer process, a missed deadline is reported. Each vendor, and across vendors.
+// kill -9 of a writer process, one reader over several partitions tells which writer (by its
+// partition) matched, wrote or lost liveliness, a missed deadline is reported. Each vendor, and
+// across vendors.
 #include <gtest/gtest.h>
+
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <set>
+#include <vector>
 
 #include "ridanet_test_gen/sample_factory.hpp"
 #include "tests/bus/bus_test_support.hpp"
@@ -77,6 +85,108 @@ TEST_P(QosEvents, LivelinessLostWithinLeaseAfterKill9) {
   RecordProperty("liveliness_lost_after_ms", std::to_string(ms));
   std::printf("%s: liveliness lost %.0f ms after kill -9 (lease %lld ms)\n",
               pair_name({GetParam(), 0}).c_str(), ms, static_cast<long long>(kLease.count()));
+}
+
+// What a station's single air reader relies on: events and samples carry the writer's handle,
+// and the handle resolves to the writer's partition, also after that writer was killed.
+TEST_P(QosEvents, OneReaderOverSeveralPartitionsNamesTheWriter) {
+  constexpr auto kLease = 1000ms;
+  struct Seen {
+    std::mutex mu;
+    std::condition_variable cv;
+    std::vector<bus::EndpointHandle> matched, lost;
+    std::set<bus::EndpointHandle> samples_from;
+  };
+  auto seen = std::make_shared<Seen>();
+  auto note = [seen](auto&& f) {
+    {
+      std::lock_guard lk(seen->mu);
+      f(*seen);
+    }
+    seen->cv.notify_all();
+  };
+  bus::Reader<RadioFrame>::Handlers hs;
+  hs.on_match = [note](const bus::MatchStatus& s) {
+    if (s.current_count_change > 0) note([&](Seen& x) { x.matched.push_back(s.last_handle); });
+  };
+  hs.on_liveliness = [note](const bus::LivelinessStatus& s) {
+    if (s.alive_count_change < 0)
+      note([&](Seen& x) { x.lost.push_back(s.last_publication_handle); });
+  };
+  hs.on_data = [note](const RadioFrame&, const bus::SampleInfo& i) {
+    note([&](Seen& x) { x.samples_from.insert(i.publication_handle); });
+  };
+  auto pr = bus::Participant::create(GetParam().reader, 0);
+  auto r = pr->reader<RadioFrame>(
+      "test/RadioFrame",
+      bus::Qos::best_effort(64).with_liveliness(kLease).in_partitions({"air.1", "air.2"}),
+      std::move(hs));
+  const auto vendor = std::string(bus::to_string(GetParam().writer));
+  const std::string dir = ::testing::TempDir() + "names_" + pair_name({GetParam(), 0});
+  // air.1 keeps writing; air.2 writes once and then only lives (an idle station).
+  test_support::ChildProcess one(
+      {test_support::bus_peer_path(), "--vendor", vendor, "--types", "RadioFrame", "--reliability",
+       "best_effort", "--partition", "air.1", "--liveliness-ms", "1000", "--period-ms", "100"},
+      dir + "_1.log");
+  test_support::ChildProcess two(
+      {test_support::bus_peer_path(), "--vendor", vendor, "--types", "RadioFrame", "--reliability",
+       "best_effort", "--partition", "air.2", "--liveliness-ms", "1000", "--period-ms", "0"},
+      dir + "_2.log");
+  std::vector<bus::EndpointHandle> matched;
+  {
+    std::unique_lock lk(seen->mu);
+    ASSERT_TRUE(seen->cv.wait_for(
+        lk, 30s, [&] { return seen->matched.size() >= 2 && !seen->samples_from.empty(); }))
+        << "matched " << seen->matched.size() << " writers";
+    matched = seen->matched;
+  }
+  ASSERT_TRUE(r.wait_for_liveliness([](const auto& s) { return s.alive_count == 2; }, in(30s)));
+  std::map<std::string, bus::EndpointHandle> by_partition;
+  for (const auto& h : matched) {
+    const auto parts = r.publication_partitions(h);
+    ASSERT_TRUE(parts.has_value()) << "a matched writer's partitions are unknown";
+    ASSERT_EQ(parts->size(), 1u);
+    by_partition[parts->front()] = h;
+  }
+  ASSERT_EQ(by_partition.size(), 2u);
+  ASSERT_TRUE(by_partition.count("air.1") && by_partition.count("air.2"));
+  {
+    std::lock_guard lk(seen->mu);
+    for (const auto& h : seen->samples_from)
+      EXPECT_TRUE(h == by_partition["air.1"] || h == by_partition["air.2"])
+          << "a sample's writer handle is neither matched writer";
+  }
+  two.signal(SIGKILL);
+  const auto killed = bus::Clock::now();
+  ASSERT_TRUE(two.wait_exit(5s));
+  // Fast DDS 2.9 keeps a killed writer alive as long as a writer of another participant with
+  // the same liveliness kind is alive (eProsima/Fast-DDS#4373; fixed upstream by #4501 in 2024,
+  // backported to 2.6/2.10/2.12/2.13, not in Debian's 2.9.1): a Fast reader learns of it only
+  // when the writer's participant lease (10 s) ends and the writer is unmatched, which also
+  // comes as alive_count_change -1. Measured here: 1.0 s with a Cyclone reader, 10.0 s with a
+  // Fast reader, whichever vendor wrote. One reader per writer does not avoid it: the lease
+  // bookkeeping is per participant.
+  const bool fast_reader = GetParam().reader == bus::Vendor::fastdds;
+  const auto bound = fast_reader ? killed + std::chrono::seconds(11) + 500ms
+                                 : killed + kLease + kLease / 3 + 500ms;
+  bus::EndpointHandle lost;
+  {
+    std::unique_lock lk(seen->mu);
+    ASSERT_TRUE(seen->cv.wait_until(lk, bound, [&] { return !seen->lost.empty(); }))
+        << "no liveliness lost after kill -9";
+    lost = seen->lost.front();
+  }
+  const double ms = std::chrono::duration<double, std::milli>(bus::Clock::now() - killed).count();
+  RecordProperty("liveliness_lost_after_ms", std::to_string(ms));
+  std::printf("%s: the killed writer of air.2 was reported not alive %.0f ms after kill -9\n",
+              pair_name({GetParam(), 0}).c_str(), ms);
+  EXPECT_EQ(lost, by_partition["air.2"]) << "liveliness lost named the wrong writer";
+  const auto parts = r.publication_partitions(lost);
+  ASSERT_TRUE(parts.has_value());
+  EXPECT_EQ(parts->front(), "air.2");
+  EXPECT_EQ(r.liveliness().alive_count, 1);
+  one.signal(SIGTERM);
+  EXPECT_TRUE(one.wait_exit(10s));
 }
 
 TEST_P(QosEvents, DeadlineMissedIsReported) {

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -164,10 +165,23 @@ class CycloneParticipant final : public detail::ParticipantImpl {
   std::map<std::string, dds_entity_t> topics_, pubs_, subs_;
 };
 
-MatchStatus to_match(uint32_t total, int32_t total_change, uint32_t current,
-                     int32_t current_change) {
-  (void)total_change;
-  return MatchStatus{static_cast<int32_t>(current), current_change, static_cast<int32_t>(total)};
+EndpointHandle to_handle(dds_instance_handle_t ih) {
+  EndpointHandle h;
+  static_assert(sizeof ih <= sizeof h.value);
+  std::memcpy(h.value.data(), &ih, sizeof ih);
+  return h;
+}
+
+dds_instance_handle_t from_handle(const EndpointHandle& h) {
+  dds_instance_handle_t ih = 0;
+  std::memcpy(&ih, h.value.data(), sizeof ih);
+  return ih;
+}
+
+MatchStatus to_match(uint32_t total, uint32_t current, int32_t current_change,
+                     dds_instance_handle_t last) {
+  return MatchStatus{static_cast<int32_t>(current), current_change, static_cast<int32_t>(total),
+                     to_handle(last)};
 }
 
 template <class T>
@@ -207,8 +221,8 @@ class CycloneWriter final : public detail::WriterImpl {
   static void on_matched(dds_entity_t, const dds_publication_matched_status_t st, void* arg) {
     auto* self = static_cast<CycloneWriter*>(arg);
     if (self->handlers_.on_match)
-      self->handlers_.on_match(to_match(st.total_count, st.total_count_change, st.current_count,
-                                        st.current_count_change));
+      self->handlers_.on_match(to_match(st.total_count, st.current_count, st.current_count_change,
+                                        st.last_subscription_handle));
   }
   std::shared_ptr<detail::ParticipantImpl> participant_;
   detail::WriterHandlers handlers_;
@@ -244,6 +258,27 @@ class CycloneReader final : public detail::ReaderImpl {
     if (reader_ > 0) dds_delete(reader_);
   }
 
+  // The matched writer's QoS as discovered (a remote writer's publisher partitions travel in
+  // its SEDP announcement; a local writer's are merged from its publisher).
+  std::optional<std::vector<std::string>> publication_partitions(
+      const EndpointHandle& writer) const override {
+    dds_builtintopic_endpoint_t* ep =
+        dds_get_matched_publication_data(reader_, from_handle(writer));
+    if (ep == nullptr) return std::nullopt;
+    std::vector<std::string> out;
+    uint32_t n = 0;
+    char** names = nullptr;
+    if (ep->qos != nullptr && dds_qget_partition(ep->qos, &n, &names)) {
+      for (uint32_t i = 0; i < n; ++i) {
+        out.emplace_back(names[i]);
+        dds_free(names[i]);
+      }
+      dds_free(names);
+    }
+    dds_builtintopic_free_endpoint(ep);
+    return out;
+  }
+
  private:
   static void on_data(dds_entity_t rd, void* arg) {
     auto* self = static_cast<CycloneReader*>(arg);
@@ -257,7 +292,7 @@ class CycloneReader final : public detail::ReaderImpl {
         if (!infos[i].valid_data) continue;
         T plain;
         cyclone_gen::from_wire(*static_cast<const W*>(ptrs[i]), plain);
-        SampleInfo info{infos[i].source_timestamp};
+        SampleInfo info{infos[i].source_timestamp, to_handle(infos[i].publication_handle)};
         if (self->handlers_.on_sample) self->handlers_.on_sample(&plain, info);
       }
       dds_return_loan(rd, ptrs, n);
@@ -267,15 +302,15 @@ class CycloneReader final : public detail::ReaderImpl {
   static void on_matched(dds_entity_t, const dds_subscription_matched_status_t st, void* arg) {
     auto* self = static_cast<CycloneReader*>(arg);
     if (self->handlers_.on_match)
-      self->handlers_.on_match(to_match(st.total_count, st.total_count_change, st.current_count,
-                                        st.current_count_change));
+      self->handlers_.on_match(to_match(st.total_count, st.current_count, st.current_count_change,
+                                        st.last_publication_handle));
   }
   static void on_liveliness(dds_entity_t, const dds_liveliness_changed_status_t st, void* arg) {
     auto* self = static_cast<CycloneReader*>(arg);
     if (self->handlers_.on_liveliness)
       self->handlers_.on_liveliness(LivelinessStatus{
           static_cast<int32_t>(st.alive_count), static_cast<int32_t>(st.not_alive_count),
-          st.alive_count_change, st.not_alive_count_change});
+          st.alive_count_change, st.not_alive_count_change, to_handle(st.last_publication_handle)});
   }
   static void on_deadline(dds_entity_t, const dds_requested_deadline_missed_status_t st,
                           void* arg) {

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ class WriterImpl {
 class ReaderImpl {
  public:
   virtual ~ReaderImpl() = default;
+  // The partitions of a writer this reader is matched with (nullopt if it is not matched, or
+  // not known to the vendor yet). Not called from the vendor's listener threads.
+  virtual std::optional<std::vector<std::string>> publication_partitions(
+      const EndpointHandle& writer) const = 0;
 };
 
 class ParticipantImpl {

@@ -13,6 +13,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 
@@ -80,7 +81,37 @@ void report(const std::string& where, const char* what, const ReturnCode& rc) {
     std::fprintf(stderr, "%s: %s failed: %s\n", where.c_str(), what, return_code_name(rc).c_str());
 }
 
+// Writers discovered by any participant of this process, by GUID (process-wide: every
+// participant of the process discovers the same remote writers).
+struct WriterRegistry {
+  std::mutex mu;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::vector<std::string>> partitions;
+};
+
+WriterRegistry& writer_registry() {
+  static WriterRegistry r;
+  return r;
+}
+
 }  // namespace
+
+void FastParticipant::DiscoveryListener::on_publisher_discovery(
+    dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+  if (info.status != Status::DISCOVERED_WRITER && info.status != Status::CHANGED_QOS_WRITER) return;
+  // Kept after REMOVED_WRITER: a reader may still ask about a writer that just went away.
+  auto& r = writer_registry();
+  std::lock_guard lk(r.mu);
+  r.partitions[info.info.guid()] = info.info.m_qos.m_partition.names();
+}
+
+std::optional<std::vector<std::string>> FastParticipant::discovered_writer_partitions(
+    const eprosima::fastrtps::rtps::GUID_t& writer) {
+  auto& r = writer_registry();
+  std::lock_guard lk(r.mu);
+  if (auto it = r.partitions.find(writer); it != r.partitions.end()) return it->second;
+  return std::nullopt;
+}
 
 FastParticipant::FastParticipant(int32_t domain_id, NetworkProfile profile)
     : domain_id_(domain_id), profile_(std::move(profile)) {
@@ -93,8 +124,9 @@ FastParticipant::FastParticipant(int32_t domain_id, NetworkProfile profile)
         where(), profile_.interface_address));
   disable_intraprocess_delivery();
   auto* factory = dds::DomainParticipantFactory::get_instance();
+  // Discovery callbacks only (they are not subject to the status mask).
   participant_ = factory->create_participant(domain_id_, participant_qos(domain_id_, profile_),
-                                             nullptr, dds::StatusMask::none());
+                                             &discovery_listener_, dds::StatusMask::none());
   if (participant_ == nullptr)
     throw std::runtime_error(fmt::format(
         "{}: create_participant failed (interface {}, port base {}, domain gain {}); Fast DDS "

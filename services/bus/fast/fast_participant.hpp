@@ -4,6 +4,7 @@
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -44,12 +45,25 @@ class FastParticipant final : public detail::ParticipantImpl {
   eprosima::fastdds::dds::Subscriber* subscriber(const std::vector<std::string>& partitions);
 
   eprosima::fastdds::dds::DomainParticipant* native() const { return participant_; }
+  // The partitions of a writer some participant of this process discovered (Fast 2.9's
+  // DataReader::get_matched_publication_data is not implemented); nullopt if none has.
+  static std::optional<std::vector<std::string>> discovered_writer_partitions(
+      const eprosima::fastrtps::rtps::GUID_t& writer);
   // "fastdds domain 3 (profile 'loopback')": the prefix of every error message.
   std::string where() const;
 
  private:
+  // Records every writer this participant discovers, with its partitions, for
+  // discovered_writer_partitions(). Declared before participant_, so it outlives it.
+  class DiscoveryListener final : public eprosima::fastdds::dds::DomainParticipantListener {
+   public:
+    void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  };
+
   int32_t domain_id_;
   NetworkProfile profile_;
+  DiscoveryListener discovery_listener_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
 
   std::mutex mu_;

@@ -8,10 +8,13 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "services/bus/fast/fast_endpoint_qos.hpp"
 #include "services/bus/fast/fast_generated.hpp"
@@ -54,7 +57,22 @@ class FastReader final : public detail::ReaderImpl {
   FastReader(const FastReader&) = delete;
   FastReader& operator=(const FastReader&) = delete;
 
+  std::optional<std::vector<std::string>> publication_partitions(
+      const EndpointHandle& writer) const override {
+    eprosima::fastrtps::rtps::GUID_t guid;
+    std::memcpy(guid.guidPrefix.value, writer.value.data(), 12);
+    std::memcpy(guid.entityId.value, writer.value.data() + 12, 4);
+    return FastParticipant::discovered_writer_partitions(guid);
+  }
+
  private:
+  static EndpointHandle to_handle(const eprosima::fastrtps::rtps::InstanceHandle_t& ih) {
+    EndpointHandle h;
+    const eprosima::fastrtps::rtps::octet* v = ih.value;
+    std::memcpy(h.value.data(), v, h.value.size());
+    return h;
+  }
+
   class Listener final : public eprosima::fastdds::dds::DataReaderListener {
    public:
     explicit Listener(detail::ReaderHandlers h) : h_(std::move(h)) {}
@@ -70,7 +88,8 @@ class FastReader final : public detail::ReaderImpl {
         // An exception must not unwind into Fast's receive thread (std::terminate); the
         // sample is reported lost and the next one is delivered.
         try {
-          h_.on_sample(&plain, SampleInfo{info.source_timestamp.to_ns()});
+          h_.on_sample(&plain, SampleInfo{info.source_timestamp.to_ns(),
+                                          to_handle(info.publication_handle)});
         } catch (const std::exception& e) {
           std::fprintf(stderr, "fastdds reader '%s': sample handler threw, sample dropped: %s\n",
                        reader->get_topicdescription()->get_name().c_str(), e.what());
@@ -81,13 +100,15 @@ class FastReader final : public detail::ReaderImpl {
         eprosima::fastdds::dds::DataReader*,
         const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
       if (h_.on_match)
-        h_.on_match(MatchStatus{s.current_count, s.current_count_change, s.total_count});
+        h_.on_match(MatchStatus{s.current_count, s.current_count_change, s.total_count,
+                                to_handle(s.last_publication_handle)});
     }
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
       if (h_.on_liveliness)
         h_.on_liveliness(LivelinessStatus{s.alive_count, s.not_alive_count, s.alive_count_change,
-                                          s.not_alive_count_change});
+                                          s.not_alive_count_change,
+                                          to_handle(s.last_publication_handle)});
     }
     void on_requested_deadline_missed(
         eprosima::fastdds::dds::DataReader*,

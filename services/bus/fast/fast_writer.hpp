@@ -6,6 +6,7 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -66,10 +67,16 @@ class FastWriter final : public detail::WriterImpl {
         eprosima::fastdds::dds::DataWriter*,
         const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
       if (h_.on_match)
-        h_.on_match(MatchStatus{s.current_count, s.current_count_change, s.total_count});
+        h_.on_match(MatchStatus{s.current_count, s.current_count_change, s.total_count, handle(s)});
     }
 
    private:
+    static EndpointHandle handle(const eprosima::fastdds::dds::PublicationMatchedStatus& s) {
+      EndpointHandle h;
+      const eprosima::fastrtps::rtps::octet* v = s.last_subscription_handle.value;
+      std::memcpy(h.value.data(), v, h.value.size());
+      return h;
+    }
     detail::WriterHandlers h_;
   };
 
