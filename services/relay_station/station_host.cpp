@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -33,12 +34,27 @@ constexpr double kGaussToMicrotesla = 100.0;  // 1 G = 1e-4 T
 struct StationHost::Impl {
   struct Hosted;
 
+  // A match or liveliness change of one air writer, as a DDS thread saw it.
+  struct WriterEvent {
+    bus::EndpointHandle writer;
+    int32_t match_change = 0;  // +1 matched, -1 unmatched
+    int32_t alive_change = 0;  // +1 became alive, -1 no longer alive (lost or unmatched)
+  };
+  // What the loop thread knows of one air writer. station < 0: not resolved yet (the vendor
+  // may learn the writer's partition after the first event about it).
+  struct WriterSeen {
+    int station = -1;
+    bool matched = false;
+    bool alive = false;
+  };
+
   relay::Scenario scenario;
   HostOptions opt;
   std::vector<std::unique_ptr<Hosted>> stations;
   std::mutex mu;
   std::condition_variable cv;
-  std::optional<RunControl> control;  // latest for our run id
+  std::optional<RunControl> control;       // latest for our run id
+  bus::Reader<RunControl> control_reader;  // on the first hosted station's participant
   ModelClock clock;
   bool running = false;
 
@@ -48,14 +64,24 @@ struct StationHost::Impl {
     std::unique_ptr<relay::Station> engine;
     std::unique_ptr<bus::Participant> participant;
     bus::Writer<RadioFrame> air;
-    std::vector<std::pair<int, std::unique_ptr<bus::Reader<RadioFrame>>>> ears;
+    // One reader over every neighbour's partition (air.J for each J heard): a reader per
+    // neighbour made ~35 endpoints per station, and discovery of 200+ stations spent its time
+    // on them. Which neighbour a match or liveliness event is about comes from the writer's
+    // partition (WriterSeen below).
+    std::unique_ptr<bus::Reader<RadioFrame>> ear;
     bus::Writer<StationStats> stats;
-    bus::Reader<RunControl> control_reader;
     uint32_t frame_counter = 0;
     // Filled by DDS threads under host->mu.
     std::vector<relay::AirFrame> inbox;
-    std::vector<std::pair<int, bool>> alive_events;
+    std::vector<WriterEvent> writer_events;
     std::vector<MotorCommand> downlink_inbox;
+    // Loop thread only: every air writer the ear matched, by handle, and the neighbour state
+    // they add up to.
+    std::map<bus::EndpointHandle, WriterSeen> writers;
+    std::map<int, bool> alive_reported;  // neighbour -> last liveliness given to the engine
+    std::vector<std::pair<int, bool>> alive_events;  // for the engine, once it runs
+    uint32_t neighbours_heard = 0;
+    std::size_t unresolved = 0;  // writers whose station is not known yet
     // Surface.
     std::unique_ptr<relay::SyntheticSource> replica;
     std::unique_ptr<relay::StreamAccounting> accounting;
@@ -117,13 +143,86 @@ struct StationHost::Impl {
       }
     }
 
+    // The station whose air.K partition writer `w` writes in (-1: not known yet, -2: not a
+    // neighbour of ours, which the reader's partitions rule out).
+    int station_of(const bus::EndpointHandle& w) {
+      const auto parts = ear->publication_partitions(w);
+      if (!parts) return -1;
+      const std::string prefix = topics::air_partition(0).substr(0, 4);  // "air."
+      for (const auto& name : *parts) {
+        if (name.rfind(prefix, 0) != 0) continue;
+        int k = -1;
+        try {
+          k = std::stoi(name.substr(prefix.size()));
+        } catch (const std::exception&) {
+          continue;
+        }
+        for (const auto& n : cfg.neighbours)
+          if (n.index == k) return k;
+      }
+      return -2;
+    }
+
+    // Folds the DDS threads' events into per-writer state, then per-neighbour state: a
+    // neighbour is heard while one of its writers matches, alive while one is alive (a
+    // restarted station has a new writer; the old one is not alive until its participant's
+    // lease ends). Liveliness transitions go to alive_events for the engine.
+    void apply_writer_events(const std::vector<WriterEvent>& events) {
+      if (!ear) return;
+      bool changed = !events.empty();
+      for (const auto& e : events) {
+        auto& w = writers[e.writer];
+        if (e.match_change > 0) w.matched = true;
+        if (e.match_change < 0) w.matched = false;
+        if (e.alive_change > 0) w.alive = true;
+        if (e.alive_change < 0) w.alive = false;
+      }
+      if (!changed && unresolved == 0) return;
+      for (auto& [handle, w] : writers) {
+        if (w.station != -1) continue;
+        w.station = station_of(handle);
+        changed = changed || w.station != -1;
+      }
+      if (!changed) return;
+      std::map<int, std::pair<bool, bool>> state;  // neighbour -> (matched, alive)
+      for (auto it = writers.begin(); it != writers.end();) {
+        const auto& w = it->second;
+        if (w.station >= 0) {
+          auto& st = state[w.station];
+          st.first = st.first || w.matched;
+          st.second = st.second || w.alive;
+        }
+        // Gone for good: unmatched and not alive (the bus remembers its partitions, if they
+        // were ever known).
+        it = (!w.matched && !w.alive) ? writers.erase(it) : std::next(it);
+      }
+      unresolved = 0;
+      for (const auto& [handle, w] : writers) unresolved += w.station == -1 ? 1 : 0;
+      neighbours_heard = 0;
+      for (const auto& n : cfg.neighbours) {
+        const auto it = state.find(n.index);
+        const bool matched = it != state.end() && it->second.first;
+        const bool alive = it != state.end() && it->second.second;
+        neighbours_heard += matched ? 1 : 0;
+        // Like one reader per neighbour: nothing until it was first alive, then every change.
+        const auto rep = alive_reported.find(n.index);
+        if ((rep == alive_reported.end() && alive) ||
+            (rep != alive_reported.end() && rep->second != alive)) {
+          if (rep != alive_reported.end())
+            fmt::print(stderr, "station {}: neighbour {} {} (DDS liveliness)\n", cfg.index, n.index,
+                       alive ? "alive again" : "not alive");
+          alive_reported[n.index] = alive;
+          alive_events.emplace_back(n.index, alive);
+        }
+      }
+    }
+
     StationStats make_stats(TimeNs model_now) const {
       StationStats s;
       s.station_id = static_cast<uint32_t>(cfg.index);
       s.report_time_ns = static_cast<uint64_t>(monotonic_ns());
-      s.neighbours_expected = static_cast<uint32_t>(ears.size());
-      for (const auto& [idx, r] : ears)
-        s.neighbours_heard += r->matched().current_count > 0 ? 1 : 0;
+      s.neighbours_expected = static_cast<uint32_t>(cfg.neighbours.size());
+      s.neighbours_heard = neighbours_heard;
       if (!engine) {
         s.next_hop = UINT32_MAX;
         return s;
@@ -162,12 +261,12 @@ struct StationHost::Impl {
       auto& p = *h->participant;
       h->air = p.writer<RadioFrame>(
           topics::kAir, topics::air_qos().in_partitions({topics::air_partition(h->cfg.index)}));
-      for (const auto& n : h->cfg.neighbours) {
-        auto r = std::make_unique<bus::Reader<RadioFrame>>(p.reader<RadioFrame>(
-            topics::kAir, topics::air_qos().in_partitions({topics::air_partition(n.index)})));
-        Hosted* self = h.get();
-        const int idx = n.index;
-        r->on_data([this, self](const RadioFrame& f, const bus::SampleInfo&) {
+      std::vector<std::string> heard;
+      for (const auto& n : h->cfg.neighbours) heard.push_back(topics::air_partition(n.index));
+      Hosted* self = h.get();
+      if (!heard.empty()) {
+        bus::Reader<RadioFrame>::Handlers hs;
+        hs.on_data = [this, self](const RadioFrame& f, const bus::SampleInfo&) {
           relay::AirFrame a;
           a.station = static_cast<int>(f.station_id);
           a.start_ns = static_cast<TimeNs>(f.tx_start_ns);
@@ -180,31 +279,44 @@ struct StationHost::Impl {
             self->inbox.push_back(std::move(a));
           }
           cv.notify_one();
-        });
-        r->on_liveliness([this, self, idx](const bus::LivelinessStatus& s) {
+        };
+        // Resolved to a station on the loop thread (process_writer_events), not here: the
+        // vendor's partition lookup must not run on its own listener thread.
+        auto note = [this, self](const bus::EndpointHandle& w, int32_t match, int32_t alive) {
           {
             std::lock_guard lk(mu);
-            self->alive_events.emplace_back(idx, s.alive_count > 0);
+            self->writer_events.push_back({w, match, alive});
           }
           cv.notify_one();
-        });
-        h->ears.emplace_back(idx, std::move(r));
+        };
+        hs.on_match = [note](const bus::MatchStatus& s) {
+          note(s.last_handle, s.current_count_change, 0);
+        };
+        hs.on_liveliness = [note](const bus::LivelinessStatus& s) {
+          note(s.last_publication_handle, 0, s.alive_count_change);
+        };
+        // In place before the reader exists: local writers match while it is created.
+        h->ear = std::make_unique<bus::Reader<RadioFrame>>(p.reader<RadioFrame>(
+            topics::kAir, topics::air_qos().in_partitions(heard), std::move(hs)));
       }
       h->stats = p.writer<StationStats>(topics::kStationStats, topics::stats_qos());
-      h->control_reader = p.reader<RunControl>(topics::kRunControl, topics::run_control_qos());
-      h->control_reader.on_data([this](const RunControl& c, const bus::SampleInfo&) {
-        if (c.run_id != opt.run_id) return;
-        {
-          std::lock_guard lk(mu);
-          control = c;
-        }
-        cv.notify_all();
-      });
+      // Run control is the host's, not each station's: one reader per process (on the first
+      // station's participant) obeys it for all the stations it hosts.
+      if (!control_reader) {
+        control_reader = p.reader<RunControl>(topics::kRunControl, topics::run_control_qos());
+        control_reader.on_data([this](const RunControl& c, const bus::SampleInfo&) {
+          if (c.run_id != opt.run_id) return;
+          {
+            std::lock_guard lk(mu);
+            control = c;
+          }
+          cv.notify_all();
+        });
+      }
       if (h->cfg.role == relay::StationRole::surface) {
         h->stream_stats = p.writer<ridanet::StreamStats>(topics::kStreamStats, topics::stats_qos());
         h->imu_out = p.writer<DeliveredImu>(topics::kSurfaceImu, topics::sensor_qos());
         h->cmd_in = p.reader<MotorCommand>(topics::kSurfaceMotorCmd, topics::command_qos());
-        Hosted* self = h.get();
         h->cmd_in.on_data([this, self](const MotorCommand& c, const bus::SampleInfo&) {
           {
             std::lock_guard lk(mu);
@@ -217,6 +329,16 @@ struct StationHost::Impl {
         h->cmd_out = p.writer<MotorCommand>(topics::kBhaMotorCmd, topics::command_qos());
       stations.push_back(std::move(h));
     }
+  }
+
+  // Loop thread: the match and liveliness events the DDS threads queued, per station.
+  void process_writer_events() {
+    std::vector<std::vector<WriterEvent>> events(stations.size());
+    {
+      std::lock_guard lk(mu);
+      for (std::size_t i = 0; i < stations.size(); ++i) events[i].swap(stations[i]->writer_events);
+    }
+    for (std::size_t i = 0; i < stations.size(); ++i) stations[i]->apply_writer_events(events[i]);
   }
 
   void start_engines(TimeNs model_now) {
@@ -307,6 +429,8 @@ struct StationHost::Impl {
     } else {
       for (;;) {
         if (stop) return 0;
+        // neighbours_heard, which the launcher waits on, is as fresh as each report.
+        process_writer_events();
         publish_stats(0);
         std::unique_lock lk(mu);
         cv.wait_for(lk, period,
@@ -339,11 +463,12 @@ struct StationHost::Impl {
       std::vector<std::vector<std::pair<int, bool>>> alive(stations.size());
       std::vector<std::vector<MotorCommand>> cmds(stations.size());
       bool stopping = false;
+      process_writer_events();
+      for (std::size_t i = 0; i < stations.size(); ++i) alive[i].swap(stations[i]->alive_events);
       {
         std::lock_guard lk(mu);
         for (std::size_t i = 0; i < stations.size(); ++i) {
           heard[i].swap(stations[i]->inbox);
-          alive[i].swap(stations[i]->alive_events);
           cmds[i].swap(stations[i]->downlink_inbox);
         }
         stopping = control && control->state == RunState::RUN_STOPPING;
@@ -388,7 +513,7 @@ struct StationHost::Impl {
       cv.wait_until(lk, steady_at(wake), [&] {
         if (stop) return true;
         for (auto& h : stations)
-          if (!h->inbox.empty() || !h->alive_events.empty() || !h->downlink_inbox.empty())
+          if (!h->inbox.empty() || !h->writer_events.empty() || !h->downlink_inbox.empty())
             return true;
         return control && control->state == RunState::RUN_STOPPING;
       });

@@ -1,6 +1,8 @@
 // The stations one ridanet-relay process hosts, each its own DDS participant, driven by one
-// real-time loop. A station writes its transmissions in partition air.K and reads one reader
-// per neighbour it can hear (partition air.J), so DDS liveliness tells it which neighbour died.
+// real-time loop. A station writes its transmissions in partition air.K and reads them with one
+// reader over the partitions air.J of every neighbour it can hear; the writer a match or
+// liveliness event is about is mapped back to its station by its partition, so DDS liveliness
+// tells it which neighbour died. The process has one run-control reader for all its stations.
 // Frames are stamped in model time; a decision about model time t is taken once the real clock
 // has passed t plus a guard that absorbs DDS delivery (../shared/DESIGN.md, "Link model").
 #pragma once
