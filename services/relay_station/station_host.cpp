@@ -93,7 +93,25 @@ struct StationHost::Impl {
     bus::Writer<MotorCommand> cmd_out;
     uint64_t route_changes = 0;
 
+    // Real time of the last write on air (frames and keep-alives).
+    int64_t last_air_write_mono = 0;
+
+    // An empty frame (airtime 0: never a radio frame) that only says "this station's writer
+    // lives". Cyclone 0.10 keeps an idle writer alive through its participant's PMD messages,
+    // but once a writer was declared not alive (its participant silent for a lease, e.g. CPU-
+    // starved during the discovery of a few hundred stations) only data from that writer
+    // makes it alive again (measured: not within 12 s after SIGCONT of a stopped idle writer;
+    // a Fast reader recovers in 1 ms). An idle neighbour would then stay "dead" for good.
+    void write_keepalive(int64_t mono) {
+      RadioFrame r;
+      r.station_id = static_cast<uint32_t>(cfg.index);
+      r.frame_counter = frame_counter;
+      air.write(r);
+      last_air_write_mono = mono;
+    }
+
     void transmit(const relay::AirFrame& f) override {
+      last_air_write_mono = monotonic_ns();
       RadioFrame r;
       r.station_id = static_cast<uint32_t>(cfg.index);
       r.frame_counter = frame_counter++;
@@ -267,6 +285,7 @@ struct StationHost::Impl {
       if (!heard.empty()) {
         bus::Reader<RadioFrame>::Handlers hs;
         hs.on_data = [this, self](const RadioFrame& f, const bus::SampleInfo&) {
+          if (f.airtime_ns == 0) return;  // a keep-alive (write_keepalive), not a frame
           relay::AirFrame a;
           a.station = static_cast<int>(f.station_id);
           a.start_ns = static_cast<TimeNs>(f.tx_start_ns);
@@ -329,6 +348,15 @@ struct StationHost::Impl {
         h->cmd_out = p.writer<MotorCommand>(topics::kBhaMotorCmd, topics::command_qos());
       stations.push_back(std::move(h));
     }
+  }
+
+  // A station silent on air for half its liveliness lease writes a keep-alive.
+  static constexpr int64_t kKeepaliveAfterNs =
+      std::chrono::nanoseconds(topics::kStationLease).count() / 2;
+
+  void write_keepalives(int64_t mono) {
+    for (auto& h : stations)
+      if (mono - h->last_air_write_mono >= kKeepaliveAfterNs) h->write_keepalive(mono);
   }
 
   // Loop thread: the match and liveliness events the DDS threads queued, per station.
@@ -432,6 +460,7 @@ struct StationHost::Impl {
         // neighbours_heard, which the launcher waits on, is as fresh as each report.
         process_writer_events();
         publish_stats(0);
+        write_keepalives(monotonic_ns());
         std::unique_lock lk(mu);
         cv.wait_for(lk, period,
                     [&] { return stop || (control && control->state != RunState::RUN_WAITING); });
@@ -496,10 +525,12 @@ struct StationHost::Impl {
         publish_stats(model_now);
         next_stats = mono + period.count();
       }
+      write_keepalives(monotonic_ns());
       // Next wake: the earliest engine event (plus the guard when it waits for the air), the
       // next source packet, the next stats report, the end of the run.
       int64_t wake = std::min(next_stats, end_mono);
       for (auto& h : stations) {
+        wake = std::min(wake, h->last_air_write_mono + kKeepaliveAfterNs);
         // The model instant the next decision may be taken at (an ACK timeout waits its slack
         // too), then the guard in real time for decisions that wait for the air.
         const TimeNs t = h->engine->next_decision_ns();
