@@ -1,5 +1,7 @@
 #include "services/bus/fast/fast_participant.hpp"
 
+#include <fastrtps/attributes/LibrarySettingsAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fmt/format.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -11,6 +13,8 @@
 
 #include <cstdio>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "services/bus/fast/fast_discovery_observer.hpp"
@@ -52,13 +56,62 @@ bool is_host_ipv4_address(const std::string& address) {
   return found;
 }
 
+// Fast 2.9's intraprocess delivery (a writer hands samples, heartbeats and ACKNACKs straight to
+// readers of other participants in the same process) deadlocked a process hosting many
+// participants. Measured: `ridanet up --stations 100 --stations-per-process 50 --dds fastdds`
+// hung in start-up twice out of two (0 % CPU, empty logs, 0/100 matched in 300 s); gdb showed
+// every Fast thread waiting for a mutex held by another participant's endpoint
+// (StatefulWriter::matched_reader_add, deliver_sample_to_intraprocesses,
+// intraprocess_heartbeat, process_acknack). With it off, participants of one process talk over
+// the profile's UDP transport like any others, and the same run no longer hangs.
+// Set once, after Fast has read its XML profiles (which may set library settings too).
+void disable_intraprocess_delivery() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->load_profiles();
+    eprosima::fastrtps::LibrarySettingsAttributes settings;
+    settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+  });
+}
+
 // Destructors must not throw: report what could not be deleted and go on.
 void report(const std::string& where, const char* what, const ReturnCode& rc) {
   if (!ok(rc))
     std::fprintf(stderr, "%s: %s failed: %s\n", where.c_str(), what, return_code_name(rc).c_str());
 }
 
+// Writers discovered by any participant of this process, by GUID (process-wide: every
+// participant of the process discovers the same remote writers).
+struct WriterRegistry {
+  std::mutex mu;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::vector<std::string>> partitions;
+};
+
+WriterRegistry& writer_registry() {
+  static WriterRegistry r;
+  return r;
+}
+
 }  // namespace
+
+void FastParticipant::DiscoveryListener::on_publisher_discovery(
+    dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+  if (info.status != Status::DISCOVERED_WRITER && info.status != Status::CHANGED_QOS_WRITER) return;
+  // Kept after REMOVED_WRITER: a reader may still ask about a writer that just went away.
+  auto& r = writer_registry();
+  std::lock_guard lk(r.mu);
+  r.partitions[info.info.guid()] = info.info.m_qos.m_partition.names();
+}
+
+std::optional<std::vector<std::string>> FastParticipant::discovered_writer_partitions(
+    const eprosima::fastrtps::rtps::GUID_t& writer) {
+  auto& r = writer_registry();
+  std::lock_guard lk(r.mu);
+  if (auto it = r.partitions.find(writer); it != r.partitions.end()) return it->second;
+  return std::nullopt;
+}
 
 FastParticipant::FastParticipant(int32_t domain_id, NetworkProfile profile)
     : domain_id_(domain_id), profile_(std::move(profile)) {
@@ -69,9 +122,11 @@ FastParticipant::FastParticipant(int32_t domain_id, NetworkProfile profile)
         "{}: interface_address {} is not an IPv4 address of any interface of this host (see "
         "`ip -4 addr`); set interface_address in the network profile to one that is",
         where(), profile_.interface_address));
+  disable_intraprocess_delivery();
   auto* factory = dds::DomainParticipantFactory::get_instance();
+  // Discovery callbacks only (they are not subject to the status mask).
   participant_ = factory->create_participant(domain_id_, participant_qos(domain_id_, profile_),
-                                             nullptr, dds::StatusMask::none());
+                                             &discovery_listener_, dds::StatusMask::none());
   if (participant_ == nullptr)
     throw std::runtime_error(fmt::format(
         "{}: create_participant failed (interface {}, port base {}, domain gain {}); Fast DDS "
