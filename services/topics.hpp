@@ -33,8 +33,14 @@ inline std::string air_partition(uint32_t station_id) {
 // A station's liveliness lease: a killed station is noticed within this (issue 4: 2 s).
 inline constexpr auto kStationLease = 1000ms;
 
+// Manual by topic: a station asserts its liveliness by writing on air (frames, or a keep-alive
+// when idle: relay_station/station_host.cpp). Automatic liveliness made every participant send
+// RTPS PMD messages every 0.8 s to every other participant and collect each one's ACKNACK: with
+// one participant per station that is O(stations^2) traffic, and at 400 stations it was what
+// kept Cyclone's discovery sockets overflowing.
 inline bus::Qos air_qos() {
-  return bus::Qos::best_effort(256).with_liveliness(kStationLease);
+  return bus::Qos::best_effort(256).with_liveliness(kStationLease,
+                                                    bus::Liveliness::manual_by_topic);
 }
 inline bus::Qos sensor_qos() {
   return bus::Qos::reliable_keep_all();

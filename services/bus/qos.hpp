@@ -12,14 +12,20 @@ namespace ridanet::bus {
 enum class Reliability { best_effort, reliable };
 enum class History { keep_last, keep_all };
 enum class Durability { volatile_, transient_local };
+// Who asserts a writer's liveliness: the vendor, through its participant (automatic: RTPS PMD
+// messages to every remote participant), or the writer itself by writing (manual_by_topic: a
+// write, or nothing, within each lease; no traffic beyond the writer's own samples, and only to
+// its matched readers).
+enum class Liveliness { automatic, manual_by_topic };
 
 struct Qos {
   Reliability reliability = Reliability::reliable;
   History history = History::keep_last;
   int32_t depth = 1;  // keep_last depth; ignored for keep_all
   Durability durability = Durability::volatile_;
-  // Automatic liveliness with this lease: readers are told when a writer goes silent.
+  // Liveliness with this lease: readers are told when a writer goes silent.
   std::optional<std::chrono::nanoseconds> liveliness_lease;
+  Liveliness liveliness = Liveliness::automatic;
   // Writers promise and readers expect a sample at least this often.
   std::optional<std::chrono::nanoseconds> deadline;
   // Publisher/subscriber partitions (e.g. air.K). Empty = the default partition.
@@ -44,8 +50,9 @@ struct Qos {
     q.depth = depth;
     return q;
   }
-  Qos& with_liveliness(std::chrono::nanoseconds lease) {
+  Qos& with_liveliness(std::chrono::nanoseconds lease, Liveliness kind = Liveliness::automatic) {
     liveliness_lease = lease;
+    liveliness = kind;
     return *this;
   }
   Qos& with_deadline(std::chrono::nanoseconds period) {

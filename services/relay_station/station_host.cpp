@@ -104,12 +104,12 @@ struct StationHost::Impl {
     // Real time of the last write on air (frames and keep-alives).
     int64_t last_air_write_mono = 0;
 
-    // An empty frame (airtime 0: never a radio frame) that only says "this station's writer
-    // lives". Cyclone 0.10 keeps an idle writer alive through its participant's PMD messages,
-    // but once a writer was declared not alive (its participant silent for a lease, e.g. CPU-
-    // starved during the discovery of a few hundred stations) only data from that writer
-    // makes it alive again (measured: not within 12 s after SIGCONT of a stopped idle writer;
-    // a Fast reader recovers in 1 ms). An idle neighbour would then stay "dead" for good.
+    // An empty frame (airtime 0: never a radio frame; receivers drop it before the engine)
+    // that asserts the air writer's liveliness, which is manual by topic (services/topics.hpp):
+    // a station that writes nothing for a lease is not alive to its neighbours. Writing is
+    // also what brings a writer declared not alive back with both vendors (with automatic
+    // liveliness a Cyclone 0.10 reader did not: measured, not within 12 s after SIGCONT of a
+    // stopped idle writer, while a Fast reader recovered in 1 ms).
     void write_keepalive(int64_t mono) {
       RadioFrame r;
       r.station_id = static_cast<uint32_t>(cfg.index);
@@ -338,9 +338,9 @@ struct StationHost::Impl {
     }
   }
 
-  // A station silent on air for half its liveliness lease writes a keep-alive.
+  // A station silent on air for a third of its liveliness lease writes a keep-alive.
   static constexpr int64_t kKeepaliveAfterNs =
-      std::chrono::nanoseconds(topics::kStationLease).count() / 2;
+      std::chrono::nanoseconds(topics::kStationLease).count() / 3;
 
   void write_keepalives(int64_t mono) {
     for (auto& h : stations)
@@ -459,14 +459,19 @@ struct StationHost::Impl {
       clock = ModelClock(monotonic_ns() + static_cast<int64_t>(opt.autostart_after_s * 1e9),
                          opt.time_scale);
     } else {
+      const std::chrono::nanoseconds keepalive_period(kKeepaliveAfterNs);
+      int64_t next_wait_stats = 0;
       for (;;) {
         if (stop) return 0;
         // neighbours_heard, which the launcher waits on, is as fresh as each report.
         process_writer_events();
-        publish_stats(0);
+        if (monotonic_ns() >= next_wait_stats) {
+          publish_stats(0);
+          next_wait_stats = monotonic_ns() + period.count();
+        }
         write_keepalives(monotonic_ns());
         std::unique_lock lk(mu);
-        cv.wait_for(lk, period,
+        cv.wait_for(lk, std::min<std::chrono::nanoseconds>(period, keepalive_period),
                     [&] { return stop || (control && control->state != RunState::RUN_WAITING); });
         if (control && control->state == RunState::RUN_RUNNING) {
           clock = ModelClock(static_cast<int64_t>(control->start_time_ns), control->time_scale);

@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
   app.add_option("--count", count, "samples per type per batch");
   app.add_option("--period-ms", period_ms, "batch repeat period; 0 = write once");
   app.add_option("--liveliness-ms", liveliness_ms);
+  bool manual_liveliness = false;
+  app.add_flag("--manual-liveliness", manual_liveliness,
+               "liveliness manual by topic (asserted by the writes) instead of automatic");
   app.add_option("--deadline-ms", deadline_ms);
   app.add_option("--partition", partition);
   CLI11_PARSE(app, argc, argv);
@@ -74,7 +77,10 @@ int main(int argc, char** argv) {
   }
   bus::Qos q =
       reliability == "reliable" ? bus::Qos::reliable_keep_all() : bus::Qos::best_effort(64);
-  if (liveliness_ms > 0) q.with_liveliness(milliseconds(liveliness_ms));
+  if (liveliness_ms > 0)
+    q.with_liveliness(milliseconds(liveliness_ms), manual_liveliness
+                                                       ? bus::Liveliness::manual_by_topic
+                                                       : bus::Liveliness::automatic);
   if (deadline_ms > 0) q.with_deadline(milliseconds(deadline_ms));
   if (!partition.empty()) q.in_partitions({partition});
 

@@ -6,8 +6,10 @@
 
 #include <condition_variable>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
+#include <thread>
 #include <vector>
 
 #include "ridanet_test_gen/sample_factory.hpp"
@@ -187,6 +189,91 @@ TEST_P(QosEvents, OneReaderOverSeveralPartitionsNamesTheWriter) {
   EXPECT_EQ(r.liveliness().alive_count, 1);
   one.signal(SIGTERM);
   EXPECT_TRUE(one.wait_exit(10s));
+}
+
+// The stations' air liveliness: manual by topic, asserted by writing. Both vendors and across:
+// a killed writer is named within the lease (no Fast 2.9 participant-level bookkeeping in the
+// way, see above), and a writer that stopped writing for longer than the lease (SIGSTOP) is
+// alive again as soon as it writes (SIGCONT).
+TEST_P(QosEvents, ManualLivelinessNamesTheKilledWriterAndReturnsWithWrites) {
+  constexpr auto kLease = 1000ms;
+  struct Seen {
+    std::mutex mu;
+    std::condition_variable cv;
+    std::vector<bus::EndpointHandle> lost;
+  };
+  auto seen = std::make_shared<Seen>();
+  bus::Reader<RadioFrame>::Handlers hs;
+  hs.on_liveliness = [seen](const bus::LivelinessStatus& s) {
+    if (s.alive_count_change >= 0) return;
+    {
+      std::lock_guard lk(seen->mu);
+      seen->lost.push_back(s.last_publication_handle);
+    }
+    seen->cv.notify_all();
+  };
+  auto pr = bus::Participant::create(GetParam().reader, 0);
+  auto r = pr->reader<RadioFrame>("test/RadioFrame",
+                                  bus::Qos::best_effort(64)
+                                      .with_liveliness(kLease, bus::Liveliness::manual_by_topic)
+                                      .in_partitions({"air.1", "air.2", "air.3"}),
+                                  std::move(hs));
+  const auto vendor = std::string(bus::to_string(GetParam().writer));
+  const std::string dir = ::testing::TempDir() + "manual_" + pair_name({GetParam(), 0});
+  auto peer = [&](const char* partition) {
+    return std::make_unique<test_support::ChildProcess>(
+        std::vector<std::string>{test_support::bus_peer_path(), "--vendor", vendor, "--types",
+                                 "RadioFrame", "--reliability", "best_effort", "--partition",
+                                 partition, "--liveliness-ms", "1000", "--manual-liveliness",
+                                 "--count", "1", "--period-ms", "250"},
+        dir + "_" + partition + ".log");
+  };
+  auto one = peer("air.1");
+  auto two = peer("air.2");
+  auto three = peer("air.3");
+  ASSERT_TRUE(r.wait_for_liveliness([](const auto& s) { return s.alive_count == 3; }, in(30s)))
+      << "alive " << r.liveliness().alive_count;
+  two->signal(SIGKILL);
+  const auto killed = bus::Clock::now();
+  ASSERT_TRUE(two->wait_exit(5s));
+  bus::EndpointHandle lost;
+  {
+    std::unique_lock lk(seen->mu);
+    ASSERT_TRUE(seen->cv.wait_until(lk, killed + kLease + kLease / 3 + 500ms, [&] {
+      return !seen->lost.empty();
+    })) << "no liveliness lost after kill -9";
+    lost = seen->lost.front();
+    seen->lost.clear();
+  }
+  const double ms = std::chrono::duration<double, std::milli>(bus::Clock::now() - killed).count();
+  std::printf("%s: killed writer of air.2 not alive %.0f ms after kill -9\n",
+              pair_name({GetParam(), 0}).c_str(), ms);
+  auto parts = r.publication_partitions(lost);
+  ASSERT_TRUE(parts.has_value());
+  EXPECT_EQ(parts->front(), "air.2") << "liveliness lost named the wrong writer";
+  // air.3 stops writing for 2 leases, then writes again.
+  three->signal(SIGSTOP);
+  {
+    std::unique_lock lk(seen->mu);
+    ASSERT_TRUE(seen->cv.wait_for(lk, kLease + kLease / 3 + 500ms, [&] {
+      return !seen->lost.empty();
+    })) << "a writer that stopped writing stayed alive";
+    parts = r.publication_partitions(seen->lost.front());
+    ASSERT_TRUE(parts.has_value());
+    EXPECT_EQ(parts->front(), "air.3");
+  }
+  std::this_thread::sleep_for(kLease);
+  three->signal(SIGCONT);
+  const auto resumed = bus::Clock::now();
+  ASSERT_TRUE(r.wait_for_liveliness([](const auto& s) { return s.alive_count == 2; }, in(5s)))
+      << "the writer did not come back with its writes";
+  std::printf("%s: stopped writer of air.3 alive again %.0f ms after SIGCONT\n",
+              pair_name({GetParam(), 0}).c_str(),
+              std::chrono::duration<double, std::milli>(bus::Clock::now() - resumed).count());
+  one->signal(SIGTERM);
+  three->signal(SIGTERM);
+  EXPECT_TRUE(one->wait_exit(10s));
+  EXPECT_TRUE(three->wait_exit(10s));
 }
 
 TEST_P(QosEvents, DeadlineMissedIsReported) {

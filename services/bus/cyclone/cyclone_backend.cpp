@@ -62,7 +62,10 @@ QosPtr endpoint_qos(const Qos& q) {
                                      ? DDS_DURABILITY_TRANSIENT_LOCAL
                                      : DDS_DURABILITY_VOLATILE);
   if (q.liveliness_lease)
-    dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, q.liveliness_lease->count());
+    dds_qset_liveliness(qos.get(),
+                        q.liveliness == Liveliness::manual_by_topic ? DDS_LIVELINESS_MANUAL_BY_TOPIC
+                                                                    : DDS_LIVELINESS_AUTOMATIC,
+                        q.liveliness_lease->count());
   if (q.deadline) dds_qset_deadline(qos.get(), q.deadline->count());
   // XCDR1: the representation Fast DDS 2.9 interoperates with (DDS-NOTES).
   dds_data_representation_id_t rep[] = {DDS_DATA_REPRESENTATION_XCDR1};

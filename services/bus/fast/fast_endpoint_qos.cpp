@@ -60,7 +60,9 @@ void set_common(FastQos& q, const Qos& qos) {
   q.resource_limits().max_samples =
       static_cast<int32_t>(std::min<int64_t>(total, std::numeric_limits<int32_t>::max()));
 
-  q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+  q.liveliness().kind = qos.liveliness == Liveliness::manual_by_topic
+                            ? dds::MANUAL_BY_TOPIC_LIVELINESS_QOS
+                            : dds::AUTOMATIC_LIVELINESS_QOS;
   if (qos.liveliness_lease) q.liveliness().lease_duration = duration(*qos.liveliness_lease);
   if (qos.deadline) q.deadline().period = duration(*qos.deadline);
 
