@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <filesystem>
@@ -71,6 +72,18 @@ bus::Vendor vendor_for(const std::string& dds, std::size_t process_index) {
   if (dds == "mixed")
     return process_index % 2 == 0 ? bus::Vendor::cyclonedds : bus::Vendor::fastdds;
   return *bus::parse_vendor(dds);
+}
+
+// Up to 24 stations, one process each (a station can be killed and restarted alone). Longer
+// strings: one process per core. Measured on 2 cores (Cyclone, a participant per station, one
+// air reader per station): 100 stations matched in 1.5 s at 27 % of one core in 2 processes,
+// 5.0 s at 85 % in 20; 200 stations 5.7 s at ~45 % in 2, 13-22 s at ~130 % in 8. Every process
+// pair adds discovery and liveliness traffic per participant, and each process's loop is one
+// thread, so more processes than cores only cost.
+int stations_per_process_for(std::size_t n) {
+  if (n <= 24) return 1;
+  const std::size_t procs = std::max<std::size_t>(2, std::thread::hardware_concurrency());
+  return static_cast<int>((n + procs - 1) / procs);
 }
 
 // Why a hop does not close, in the words an engineer checks first.
@@ -238,7 +251,7 @@ void run_up(UpOptions& o) {
   }
   const auto n = static_cast<std::size_t>(s.stations);
   int per = o.stations_per_process;
-  if (per <= 0) per = n <= 24 ? 1 : static_cast<int>((n + 23) / 24);
+  if (per <= 0) per = stations_per_process_for(n);
 
   const fs::path dir = o.run_dir.empty() ? fs::path("runs") / timestamp() : fs::path(o.run_dir);
   fs::create_directories(dir / "logs");
