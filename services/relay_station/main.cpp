@@ -50,6 +50,12 @@ int main(int argc, char** argv) {
   app.add_option("--role", role_check, "bha|relay|surface: checked against the station index");
   app.add_option("--dds", vendor_name, "cyclonedds|fastdds")->capture_default_str();
   app.add_option("--domain", opt.domain, "DDS domain id")->capture_default_str();
+  std::string participant = "station";
+  app.add_option("--participant", participant,
+                 "station: one DDS participant per station; process: one for all the stations "
+                 "this process hosts")
+      ->check(CLI::IsMember({"station", "process"}))
+      ->capture_default_str();
   app.add_option("--run-id", opt.run_id, "Run id to obey in sim/run_control")
       ->capture_default_str();
   app.add_option("--source", source, "BHA source: synthetic|none")
@@ -92,6 +98,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     opt.vendor = *vendor;
+    opt.shared_participant = participant == "process";
     opt.guard_real_s = guard_ms * 1e-3;
     opt.ack_slack_real_s = ack_slack_ms * 1e-3;
     const auto scenario = relay::load_scenario_file(scenario_path);

@@ -70,7 +70,7 @@ struct StationHost::Impl {
     Impl* host = nullptr;
     relay::StationConfig cfg;
     std::unique_ptr<relay::Station> engine;
-    std::unique_ptr<bus::Participant> participant;
+    std::shared_ptr<bus::Participant> participant;  // own, or the process's shared one
     bus::Writer<RadioFrame> air;
     // One reader over every neighbour's partition (air.J for each J heard): a reader per
     // neighbour made ~35 endpoints per station, and discovery of 200+ stations spent its time
@@ -256,6 +256,7 @@ struct StationHost::Impl {
   };
 
   void setup(std::vector<relay::StationConfig> hosted) {
+    std::shared_ptr<bus::Participant> shared;
     for (auto& cfg : hosted) {
       // Slack in model time at the run's time scale (ridanet up passes --time-scale; a
       // run-control start with another scale only changes how much real lag it covers).
@@ -263,7 +264,11 @@ struct StationHost::Impl {
       auto h = std::make_unique<Hosted>();
       h->host = this;
       h->cfg = std::move(cfg);
-      h->participant = bus::Participant::create(opt.vendor, opt.domain);
+      if (!opt.shared_participant || !shared)
+        h->participant = bus::Participant::create(opt.vendor, opt.domain);
+      else
+        h->participant = shared;
+      if (opt.shared_participant) shared = h->participant;
       auto& p = *h->participant;
       h->air = p.writer<RadioFrame>(
           topics::kAir, topics::air_qos().in_partitions({topics::air_partition(h->cfg.index)}));

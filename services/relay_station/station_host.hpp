@@ -1,4 +1,5 @@
-// The stations one ridanet-relay process hosts, each its own DDS participant, driven by one
+// The stations one ridanet-relay process hosts, each its own DDS participant (or, with
+// HostOptions::shared_participant, all on one participant of the process), driven by one
 // real-time loop. A station writes its transmissions in partition air.K and reads them with one
 // reader over the partitions air.J of every neighbour it can hear; the writer a match or
 // liveliness event is about is mapped back to its station by its partition, so DDS liveliness
@@ -23,6 +24,14 @@ namespace ridanet::station {
 struct HostOptions {
   bus::Vendor vendor = bus::Vendor::cyclonedds;
   int32_t domain = 0;
+  // Every hosted station's endpoints on one participant of the process instead of one
+  // participant per station. Each station keeps its own writers and readers, partitions and
+  // writer liveliness (manual by topic: per writer), so neighbours are named and a station
+  // that stops writing is noticed as before; what is shared is the participant's discovery,
+  // which grows with participants^2 across processes. Measured on 2 cores, 400 stations in 2
+  // processes: with a participant each, all matched after 25 s on an idle machine, after 208 s
+  // and 215 s, or not within 240 s (384/400) with other load; shared, after 0.4 s.
+  bool shared_participant = false;
   uint32_t run_id = 1;
   // Real time a decision waits after the model time it concerns. DDS delivery on loopback is
   // ~0.1 ms, but on a loaded 2-core machine (load 30 measured) Fast DDS runs showed ACKs later

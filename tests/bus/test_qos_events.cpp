@@ -293,4 +293,92 @@ TEST_P(QosEvents, DeadlineMissedIsReported) {
 
 INSTANTIATE_TEST_SUITE_P(Vendors, QosEvents, kPairs, pair_name);
 
+// ridanet-relay --participant process: several stations' air writers and readers on one
+// participant. A reader matches the writers of its own participant, resolves their partitions
+// (Fast: a participant does not discover its own writers) and sees one of them lose manual
+// liveliness when it stops writing, by name.
+class SharedParticipant : public ::testing::TestWithParam<bus::Vendor> {};
+
+TEST_P(SharedParticipant, StationsOnOneParticipantMatchAndNameEachOther) {
+  constexpr auto kLease = 1000ms;
+  auto p = bus::Participant::create(GetParam(), 0);
+  const auto q =
+      bus::Qos::best_effort(64).with_liveliness(kLease, bus::Liveliness::manual_by_topic);
+  std::vector<bus::Writer<RadioFrame>> writers;
+  for (const char* part : {"air.1", "air.2", "air.3"})
+    writers.push_back(p->writer<RadioFrame>("test/RadioFrame", bus::Qos(q).in_partitions({part})));
+  struct Seen {
+    std::mutex mu;
+    std::condition_variable cv;
+    std::vector<bus::EndpointHandle> matched, lost;
+  };
+  auto seen = std::make_shared<Seen>();
+  bus::Reader<RadioFrame>::Handlers hs;
+  hs.on_match = [seen](const bus::MatchStatus& s) {
+    if (s.current_count_change <= 0) return;
+    {
+      std::lock_guard lk(seen->mu);
+      seen->matched.push_back(s.last_handle);
+    }
+    seen->cv.notify_all();
+  };
+  hs.on_liveliness = [seen](const bus::LivelinessStatus& s) {
+    if (s.alive_count_change >= 0) return;
+    {
+      std::lock_guard lk(seen->mu);
+      seen->lost.push_back(s.last_publication_handle);
+    }
+    seen->cv.notify_all();
+  };
+  // Station 2's ear: it hears 1 and 3, not itself.
+  auto r = p->reader<RadioFrame>("test/RadioFrame", bus::Qos(q).in_partitions({"air.1", "air.3"}),
+                                 std::move(hs));
+  {
+    std::unique_lock lk(seen->mu);
+    ASSERT_TRUE(seen->cv.wait_for(lk, 20s, [&] { return seen->matched.size() >= 2; }))
+        << "matched " << seen->matched.size() << " of the participant's own writers";
+  }
+  std::set<std::string> names;
+  for (const auto& h : seen->matched) {
+    const auto parts = r.publication_partitions(h);
+    ASSERT_TRUE(parts.has_value()) << "partitions of a writer of the same participant unknown";
+    ASSERT_EQ(parts->size(), 1u);
+    names.insert(parts->front());
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"air.1", "air.3"}));
+  RadioFrame f;
+  const auto until_alive = bus::Clock::now() + 20s;
+  while (r.liveliness().alive_count < 2 && bus::Clock::now() < until_alive) {
+    writers[0].write(f);
+    writers[2].write(f);
+    std::this_thread::sleep_for(100ms);
+  }
+  ASSERT_EQ(r.liveliness().alive_count, 2);
+  // Station 3 goes silent, station 1 keeps writing.
+  const auto silent = bus::Clock::now();
+  bus::EndpointHandle lost;
+  for (;;) {
+    writers[0].write(f);
+    {
+      std::unique_lock lk(seen->mu);
+      if (seen->cv.wait_for(lk, 100ms, [&] { return !seen->lost.empty(); })) {
+        lost = seen->lost.front();
+        break;
+      }
+    }
+    ASSERT_LT(bus::Clock::now() - silent, kLease + kLease / 3 + 500ms)
+        << "a silent writer of the same participant stayed alive";
+  }
+  const auto parts = r.publication_partitions(lost);
+  ASSERT_TRUE(parts.has_value());
+  EXPECT_EQ(parts->front(), "air.3");
+  std::printf("%s: silent writer of air.3 on the shared participant not alive after %.0f ms\n",
+              std::string(bus::to_string(GetParam())).c_str(),
+              std::chrono::duration<double, std::milli>(bus::Clock::now() - silent).count());
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, SharedParticipant,
+                         ::testing::Values(bus::Vendor::cyclonedds, bus::Vendor::fastdds),
+                         [](const auto& i) { return std::string(bus::to_string(i.param)); });
+
 }  // namespace

@@ -46,7 +46,8 @@ struct UpOptions {
   std::string summary;
   std::string run_dir;
   int32_t domain = 0;
-  int stations_per_process = 0;  // 0: 1 up to 24 stations, then enough for ~24 processes
+  int stations_per_process = 0;         // 0: automatic (see stations_per_process_for)
+  std::string participant = "station";  // station | process (ridanet-relay --participant)
   bool force = false;
   bool quiet = false;
   double match_timeout_s = 0.0;  // 0: 30 s + 0.2 s per station
@@ -332,6 +333,7 @@ void run_up(UpOptions& o) {
     // so that slack given in real time converts to model time before the run.
     c.argv.insert(c.argv.end(), {"--time-scale", fmt::format("{}", o.time_scale)});
     if (o.fixed_routes) c.argv.emplace_back("--fixed-routes");
+    c.argv.insert(c.argv.end(), {"--participant", o.participant});
     if (o.guard_ms > 0) c.argv.insert(c.argv.end(), {"--guard-ms", fmt::format("{}", o.guard_ms)});
     if (o.ack_slack_ms >= 0)
       c.argv.insert(c.argv.end(), {"--ack-slack-ms", fmt::format("{}", o.ack_slack_ms)});
@@ -498,6 +500,12 @@ void add_up_command(CLI::App& app) {
   cmd->add_option("--domain", o.domain, "DDS domain id")->capture_default_str();
   cmd->add_option("--stations-per-process", o.stations_per_process,
                   "Stations hosted by one process (0: automatic)")
+      ->capture_default_str();
+  cmd->add_option("--participant", o.participant,
+                  "station: each station its own DDS participant; process: the stations of one "
+                  "relay process share one (for long strings: discovery grows with "
+                  "participants squared)")
+      ->check(CLI::IsMember({"station", "process"}))
       ->capture_default_str();
   cmd->add_option("--match-timeout-s", o.match_timeout_s,
                   "How long start-up may take (0: automatic)");

@@ -105,6 +105,13 @@ void FastParticipant::DiscoveryListener::on_publisher_discovery(
   r.partitions[info.info.guid()] = info.info.m_qos.m_partition.names();
 }
 
+void FastParticipant::note_local_writer(const eprosima::fastrtps::rtps::GUID_t& writer,
+                                        const std::vector<std::string>& partitions) {
+  auto& r = writer_registry();
+  std::lock_guard lk(r.mu);
+  r.partitions[writer] = partitions;
+}
+
 std::optional<std::vector<std::string>> FastParticipant::discovered_writer_partitions(
     const eprosima::fastrtps::rtps::GUID_t& writer) {
   auto& r = writer_registry();

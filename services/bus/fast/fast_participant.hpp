@@ -49,6 +49,10 @@ class FastParticipant final : public detail::ParticipantImpl {
   // DataReader::get_matched_publication_data is not implemented); nullopt if none has.
   static std::optional<std::vector<std::string>> discovered_writer_partitions(
       const eprosima::fastrtps::rtps::GUID_t& writer);
+  // A writer of this process, for discovered_writer_partitions(): a participant does not
+  // "discover" its own writers, and its readers may match them.
+  static void note_local_writer(const eprosima::fastrtps::rtps::GUID_t& writer,
+                                const std::vector<std::string>& partitions);
   // "fastdds domain 3 (profile 'loopback')": the prefix of every error message.
   std::string where() const;
 

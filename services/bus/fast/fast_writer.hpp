@@ -37,6 +37,7 @@ class FastWriter final : public detail::WriterImpl {
       throw std::runtime_error(fmt::format(
           "{}: create_datawriter on topic '{}' failed (QoS inconsistent? Fast DDS logs why)",
           participant_->where(), topic));
+    FastParticipant::note_local_writer(writer_->guid(), qos.partitions);
   }
 
   ~FastWriter() override {
