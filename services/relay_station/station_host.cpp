@@ -376,9 +376,13 @@ struct StationHost::Impl {
       if (h->cfg.role == relay::StationRole::surface) {
         h->replica = std::make_unique<relay::SyntheticSource>(params);
         auto* rep = h->replica.get();
+        const double loss_timeout_s = std::max(
+            opt.loss_timeout_s, opt.loss_timeout_per_hop_s * static_cast<double>(h->cfg.index));
         h->accounting = std::make_unique<relay::StreamAccounting>(
-            params.stream_id, static_cast<TimeNs>(opt.loss_timeout_s * 1e9),
+            params.stream_id, static_cast<TimeNs>(loss_timeout_s * 1e9),
             [rep](uint32_t seq) { return rep->packet_bytes(seq); });
+        fmt::print(stderr, "station {}: stream loss timeout {:.1f} s (model)\n", h->cfg.index,
+                   loss_timeout_s);
       }
     }
   }

@@ -50,7 +50,13 @@ struct HostOptions {
   // BHA: send the synthetic stream (relay/synthetic_source.hpp); surface: account for it.
   bool synthetic_source = true;
   relay::SyntheticStreamParams stream;
-  double loss_timeout_s = 5.0;  // model seconds before an undelivered sequence counts missing
+  // Model seconds before an undelivered sequence counts missing (unless a later one arrived
+  // first). At least 50 ms per hop of the string: a packet's latency grows with the hops
+  // (measured 15 ms per hop at 200 stations, 20.5 ms at 400, UART included), and a timeout
+  // under the latency counts the packets still on their way at the end of a run as missing
+  // (400 stations, 8.2 s latency: 8 of 50 "missing", none dropped).
+  double loss_timeout_s = 5.0;
+  double loss_timeout_per_hop_s = 0.05;
   // Start without a launcher: epoch = now + this (seconds); negative = wait for sim/run_control.
   double autostart_after_s = -1.0;
   double time_scale = 1.0;  // with autostart only; otherwise from run control
