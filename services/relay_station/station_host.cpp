@@ -340,6 +340,9 @@ struct StationHost::Impl {
       if (h->cfg.role == relay::StationRole::bha)
         h->cmd_out = p.writer<MotorCommand>(topics::kBhaMotorCmd, topics::command_qos());
       stations.push_back(std::move(h));
+      // Creating a few hundred participants takes seconds: keep the stations made so far alive
+      // meanwhile (their readers' neighbours match them as soon as they exist).
+      write_keepalives(monotonic_ns());
     }
   }
 
