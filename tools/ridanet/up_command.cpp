@@ -387,6 +387,13 @@ void run_up(UpOptions& o) {
   if (!all_ready) {
     fmt::print(stderr, "ridanet up: only {}/{} stations matched their neighbours within {:.0f} s\n",
                monitor.ready(n), n, match_timeout);
+    // Discovery among one participant per station grows with their number squared; on 2 cores
+    // 400 of them did not always finish (measured: 25 s idle, 208 s, or 368/400 in 300 s).
+    if (o.participant == "station" && n > 200)
+      fmt::print(stderr,
+                 "ridanet up: {} stations are {} DDS participants; --participant process lets the "
+                 "stations of each relay process share one\n",
+                 n, n);
     throw Exit{1};
   }
   const double startup_s = duration<double>(steady_clock::now() - t_launch).count();
