@@ -262,7 +262,10 @@ TEST_P(QosEvents, ManualLivelinessNamesTheKilledWriterAndReturnsWithWrites) {
     ASSERT_TRUE(parts.has_value());
     EXPECT_EQ(parts->front(), "air.3");
   }
-  std::this_thread::sleep_for(kLease);
+  // Held stopped one lease more: while it is silent it must not come back.
+  EXPECT_FALSE(
+      r.wait_for_liveliness([](const auto& st) { return st.alive_count == 2; }, in(kLease)))
+      << "a stopped writer became alive";
   three->signal(SIGCONT);
   const auto resumed = bus::Clock::now();
   ASSERT_TRUE(r.wait_for_liveliness([](const auto& s) { return s.alive_count == 2; }, in(5s)))
@@ -351,7 +354,7 @@ TEST_P(SharedParticipant, StationsOnOneParticipantMatchAndNameEachOther) {
   while (r.liveliness().alive_count < 2 && bus::Clock::now() < until_alive) {
     writers[0].write(f);
     writers[2].write(f);
-    std::this_thread::sleep_for(100ms);
+    r.wait_for_liveliness([](const auto& st) { return st.alive_count >= 2; }, in(100ms));
   }
   ASSERT_EQ(r.liveliness().alive_count, 2);
   // Station 3 goes silent, station 1 keeps writing.
