@@ -35,6 +35,9 @@ void put_u16(std::vector<std::uint8_t>& o, std::uint16_t v) {
 void put_u32(std::vector<std::uint8_t>& o, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) o.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
 }
+void put_u64(std::vector<std::uint8_t>& o, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) o.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+}
 std::uint16_t get_u16(std::span<const std::uint8_t> b, std::size_t at) {
   return static_cast<std::uint16_t>(b[at] | (b[at + 1] << 8));
 }
@@ -43,6 +46,15 @@ std::uint32_t get_u32(std::span<const std::uint8_t> b, std::size_t at) {
   for (std::size_t i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(b[at + i]) << (8 * i);
   return v;
 }
+std::uint64_t get_u64(std::span<const std::uint8_t> b, std::size_t at) {
+  std::uint64_t v = 0;
+  for (std::size_t i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(b[at + i]) << (8 * i);
+  return v;
+}
+constexpr std::uint8_t kFlagBackfill = 0x01;
+constexpr std::uint8_t kFlagIncrement = 0x02;
+constexpr std::uint8_t kFlagTimed = 0x04;
+constexpr std::uint8_t kKnownFlags = kFlagBackfill | kFlagIncrement | kFlagTimed;
 
 void put_value(std::vector<std::uint8_t>& o, SampleEncoding e, double v, double lsb16) {
   switch (e) {
@@ -105,7 +117,7 @@ std::size_t PacketFormat::sample_octets() const {
 }
 
 std::size_t samples_per_packet(const PacketFormat& format, std::size_t max_payload_octets) {
-  const std::size_t fixed = kImuPacketHeaderOctets + kImuPacketCrcOctets;
+  const std::size_t fixed = format.header_octets() + kImuPacketCrcOctets;
   if (max_payload_octets <= fixed) return 0;
   return std::min<std::size_t>(255, (max_payload_octets - fixed) / format.sample_octets());
 }
@@ -126,16 +138,22 @@ QuantisationStep quantisation_step(SampleEncoding e) {
 std::vector<std::uint8_t> encode_imu_packet(const ImuPacket& p) {
   if (p.samples.size() > 255) throw std::length_error("IMU packet holds at most 255 samples");
   std::vector<std::uint8_t> o;
-  o.reserve(kImuPacketHeaderOctets + p.samples.size() * p.format.sample_octets() +
+  o.reserve(p.format.header_octets() + p.samples.size() * p.format.sample_octets() +
             kImuPacketCrcOctets);
   o.push_back(static_cast<std::uint8_t>((static_cast<unsigned>(p.format.encoding) & 0xFu) |
                                         (p.format.encoder ? 0x10u : 0u) |
                                         (kImuPacketVersion << 5)));
   o.push_back(p.stream_id);
   o.push_back(static_cast<std::uint8_t>(p.samples.size()));
-  o.push_back(0);
+  o.push_back(static_cast<std::uint8_t>((p.backfill ? kFlagBackfill : 0) |
+                                        (p.increment_form ? kFlagIncrement : 0) |
+                                        (p.format.timed ? kFlagTimed : 0)));
   put_u32(o, p.sequence);
   put_u32(o, p.first_sample_index);
+  if (p.format.timed) {
+    put_u64(o, p.first_sample_time_ns);
+    put_u32(o, p.interval_ns);
+  }
   // The 32-bit magnetometer is the 16-bit register widened (no MAGN LOW register).
   const double mag_lsb = p.format.encoding == SampleEncoding::adis16488a_32
                              ? kMagLsb_gauss * kLowWordScale
@@ -155,6 +173,13 @@ std::vector<std::uint8_t> encode_imu_packet(const ImuPacket& p) {
   }
   put_u32(o, crc32(o));
   return o;
+}
+
+PackedImuSample quantised(const PackedImuSample& s, const PacketFormat& format) {
+  ImuPacket p;
+  p.format = format;
+  p.samples.push_back(s);
+  return decode_imu_packet(encode_imu_packet(p)).packet.samples.at(0);
 }
 
 std::string_view to_string(PacketDecodeError e) {
@@ -194,13 +219,28 @@ PacketDecodeResult decode_imu_packet(std::span<const std::uint8_t> b) {
   p.format.encoder = (b[0] & 0x10u) != 0;
   p.stream_id = b[1];
   const std::size_t count = b[2];
+  if ((b[3] & ~kKnownFlags) != 0) {
+    r.error = PacketDecodeError::bad_format;
+    return r;
+  }
+  p.backfill = (b[3] & kFlagBackfill) != 0;
+  p.increment_form = (b[3] & kFlagIncrement) != 0;
+  p.format.timed = (b[3] & kFlagTimed) != 0;
   p.sequence = get_u32(b, 4);
   p.first_sample_index = get_u32(b, 8);
-  if (kImuPacketHeaderOctets + count * p.format.sample_octets() != body) {
+  if (p.format.timed) {
+    if (body < p.format.header_octets()) {
+      r.error = PacketDecodeError::too_short;
+      return r;
+    }
+    p.first_sample_time_ns = get_u64(b, 12);
+    p.interval_ns = get_u32(b, 20);
+  }
+  if (p.format.header_octets() + count * p.format.sample_octets() != body) {
     r.error = PacketDecodeError::length_mismatch;
     return r;
   }
-  std::size_t at = kImuPacketHeaderOctets;
+  std::size_t at = p.format.header_octets();
   p.samples.resize(count);
   for (auto& s : p.samples) {
     for (double& v : s.gyro_radps) v = get_value(b, at, p.format.encoding, kGyroLsb16_radps);

@@ -1,13 +1,19 @@
 // End-to-end radio packet carrying IMU (and optionally encoder) samples inside one XBee RF
 // payload (<= 100 bytes). Layout, little-endian:
-//   0  format   bits 0-3 encoding, bit 4 encoder field present, bits 5-7 version (1)
+//   0  format   bits 0-3 encoding, bit 4 encoder field present, bits 5-7 version (2)
 //   1  stream id
 //   2  sample count
-//   3  reserved (0)
-//   4  sequence (uint32, per stream, +1 per packet)
-//   8  index of the first sample (uint32, sample clock of the stream)
-//  12  samples
+//   3  flags    bit 0 re-sent from the capsule's log (backfill), bit 1 increment form,
+//               bit 2 the time block follows
+//   4  sequence (uint32, per stream, +1 per packet; backfill packets have their own count)
+//   8  sequence number of the first sample (uint32; the others follow it, +1 each)
+//  [12 sample time of the first sample (uint64 ns, model time)
+//   20 sample interval (uint32 ns): sample i is at first time + i * interval]  time block
+//  12 or 24  samples
 //  end CRC-32 (ISO-HDLC) over everything before it
+// The time block lets the surface publish what the packet says alone (the capsule's stream
+// carries it); the radio-only synthetic load leaves it out, since its receiver regenerates the
+// schedule, and keeps the 12-octet header of version 1.
 // Encodings: the ADIS16488A's own output registers - 16-bit *_OUT (gyro 0.02 deg/s, accel
 // 0.8 mg, magnetometer 0.1 mgauss per LSB; datasheet Rev. E, Tables 11/15/19) or 32-bit
 // *_OUT:*_LOW pairs (LSB/65536; the magnetometer has no LOW register and is widened), as the
@@ -36,15 +42,20 @@ enum class SampleEncoding : std::uint8_t { adis16488a_16 = 1, adis16488a_32 = 2,
 std::optional<SampleEncoding> parse_sample_encoding(std::string_view name);
 std::string_view sample_encoding_name(SampleEncoding e);
 
+inline constexpr std::size_t kImuPacketHeaderOctets = 12;
+inline constexpr std::size_t kImuPacketTimeOctets = 12;  // the optional time block
+inline constexpr std::size_t kImuPacketCrcOctets = 4;
+inline constexpr std::uint8_t kImuPacketVersion = 2;
+
 struct PacketFormat {
   SampleEncoding encoding = SampleEncoding::adis16488a_32;
   bool encoder = false;
+  bool timed = false;  // carries the time block
   [[nodiscard]] std::size_t sample_octets() const;
+  [[nodiscard]] std::size_t header_octets() const {
+    return kImuPacketHeaderOctets + (timed ? kImuPacketTimeOctets : 0);
+  }
 };
-
-inline constexpr std::size_t kImuPacketHeaderOctets = 12;
-inline constexpr std::size_t kImuPacketCrcOctets = 4;
-inline constexpr std::uint8_t kImuPacketVersion = 1;
 
 // Most samples that fit `max_payload_octets` (0 when not even one fits).
 std::size_t samples_per_packet(const PacketFormat& format, std::size_t max_payload_octets);
@@ -52,9 +63,16 @@ std::size_t samples_per_packet(const PacketFormat& format, std::size_t max_paylo
 struct ImuPacket {
   PacketFormat format;
   std::uint8_t stream_id = 0;
+  bool backfill = false;
+  bool increment_form = false;
   std::uint32_t sequence = 0;
   std::uint32_t first_sample_index = 0;
+  std::uint64_t first_sample_time_ns = 0;  // with format.timed
+  std::uint32_t interval_ns = 0;           // with format.timed
   std::vector<PackedImuSample> samples;
+  [[nodiscard]] std::uint64_t sample_time_ns(std::size_t i) const {
+    return first_sample_time_ns + static_cast<std::uint64_t>(i) * interval_ns;
+  }
 };
 
 std::vector<std::uint8_t> encode_imu_packet(const ImuPacket& packet);
@@ -67,6 +85,10 @@ struct PacketDecodeResult {
   [[nodiscard]] bool ok() const { return error == PacketDecodeError::none; }
 };
 PacketDecodeResult decode_imu_packet(std::span<const std::uint8_t> bytes);
+
+// The sample as the packet carries it: encode then decode. A source that publishes samples
+// already quantised like this crosses the radio bit for bit (ridanet verify relies on it).
+PackedImuSample quantised(const PackedImuSample& s, const PacketFormat& format);
 
 // One LSB of each quantity in the encoding (SI), to state quantisation error.
 struct QuantisationStep {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <string>
 
+#include "ridanet/types.hpp"
 #include "services/bus/qos.hpp"
 
 namespace ridanet::topics {
@@ -16,6 +17,10 @@ inline constexpr const char* kBhaImu = "bha/imu";
 inline constexpr const char* kBhaEncoder = "bha/encoder";
 inline constexpr const char* kBhaMotorCmd = "bha/motor_cmd";
 inline constexpr const char* kSurfaceMotorCmd = "surface/motor_cmd";
+inline constexpr const char* kBhaMotorStatus = "bha/motor_status";
+inline constexpr const char* kSurfaceMotorStatus = "surface/motor_status";
+inline constexpr const char* kBhaBackfill = "bha/backfill_request";
+inline constexpr const char* kSurfaceBackfill = "surface/backfill_request";
 inline constexpr const char* kAir = "air";  // partition air.K per transmitting station
 inline constexpr const char* kSurfaceImu = "surface/imu";
 inline constexpr const char* kSurfaceEncoder = "surface/encoder";
@@ -51,8 +56,14 @@ inline bus::Qos command_qos() {
 inline bus::Qos stats_qos() {
   return bus::Qos::reliable_keep_last(1);
 }
+// Published at 10 Hz of model time: a reader that sees nothing for 0.5 s (five periods) is told
+// so by a deadline-missed event.
 inline bus::Qos nav_state_qos() {
-  return bus::Qos::reliable_keep_last(8).with_deadline(2s);
+  return bus::Qos::reliable_keep_last(8).with_deadline(500ms);
+}
+// The motor's last status, also for a tool that joins late (ridanet command reads it first).
+inline bus::Qos motor_status_qos() {
+  return bus::Qos::reliable_keep_last(1).transient_local();
 }
 inline bus::Qos survey_qos() {
   return bus::Qos::reliable_keep_last(1000).transient_local();
@@ -60,5 +71,30 @@ inline bus::Qos survey_qos() {
 inline bus::Qos run_control_qos() {
   return bus::Qos::reliable_keep_last(1).transient_local();
 }
+
+// A topic bound once to its type and QoS: what a process opens (services/kit/endpoints.hpp).
+template <class T>
+struct Topic {
+  using Type = T;
+  const char* name;
+  bus::Qos (*qos)();
+};
+
+inline constexpr Topic<ImuSample> bha_imu{kBhaImu, sensor_qos};
+inline constexpr Topic<EncoderSample> bha_encoder{kBhaEncoder, sensor_qos};
+inline constexpr Topic<MotorCommand> bha_motor_cmd{kBhaMotorCmd, command_qos};
+inline constexpr Topic<MotorStatus> bha_motor_status{kBhaMotorStatus, motor_status_qos};
+inline constexpr Topic<BackfillRequest> bha_backfill{kBhaBackfill, command_qos};
+inline constexpr Topic<MotorCommand> surface_motor_cmd{kSurfaceMotorCmd, command_qos};
+inline constexpr Topic<MotorStatus> surface_motor_status{kSurfaceMotorStatus, motor_status_qos};
+inline constexpr Topic<BackfillRequest> surface_backfill{kSurfaceBackfill, command_qos};
+inline constexpr Topic<DeliveredImu> surface_imu{kSurfaceImu, sensor_qos};
+inline constexpr Topic<DeliveredEncoder> surface_encoder{kSurfaceEncoder, sensor_qos};
+inline constexpr Topic<StreamStats> stream_stats{kStreamStats, stats_qos};
+inline constexpr Topic<NavState> nav_state{kNavState, nav_state_qos};
+inline constexpr Topic<SurveyStation> survey{kSurvey, survey_qos};
+inline constexpr Topic<StationStats> station_stats{kStationStats, stats_qos};
+inline constexpr Topic<Truth> truth{kTruth, stats_qos};
+inline constexpr Topic<RunControl> run_control{kRunControl, run_control_qos};
 
 }  // namespace ridanet::topics

@@ -1,15 +1,14 @@
 // ridanet-relay: one or more relay stations of a virtual drill string, each a DDS participant.
 // Roles follow the station index: 0 is the BHA radio, the last is the surface receiver, the
 // others relay. Usually launched by `ridanet up`, which writes the scenario and starts the run.
-#include <signal.h>
 #include <sys/prctl.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <thread>
 
 #include "relay/scenario.hpp"
 #include "relay/station_config.hpp"
+#include "services/kit/stop_signals.hpp"
 #include "services/relay_station/station_host.hpp"
 
 using namespace ridanet;
@@ -58,8 +57,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--run-id", opt.run_id, "Run id to obey in sim/run_control")
       ->capture_default_str();
-  app.add_option("--source", source, "BHA source: synthetic|none")
-      ->check(CLI::IsMember({"synthetic", "none"}))
+  app.add_option("--source", source,
+                 "What the ends carry: capsule (bridge bha/imu, bha/encoder and motor status "
+                 "up; commands and backfill requests down), synthetic (a radio-only load, not "
+                 "an IMU), none")
+      ->check(CLI::IsMember({"capsule", "synthetic", "none"}))
+      ->capture_default_str();
+  std::string run_dir;
+  app.add_option("--run-dir", run_dir,
+                 "Run folder: the surface writes its delivered-sample log there (capsule source)");
+  app.add_option("--capsule-id", opt.bridge.capsule_id, "Capsule (IMU stream) id")
+      ->capture_default_str();
+  app.add_option("--backfill-after-s", opt.surface.backfill_after_s,
+                 "Surface: ask for a gap once the samples after it are this old (model s)")
       ->capture_default_str();
   app.add_option("--rate-hz", rate_hz, "Synthetic sample rate (default: the scenario's)");
   app.add_option("--seed", seed, "RNG seed (station k uses seed + k)")->capture_default_str();
@@ -83,12 +93,8 @@ int main(int argc, char** argv) {
   // Wake-ups are deadlines of the radio model: the default 50 us timer slack would eat a
   // quarter of the 192 us turnaround lookahead (docs/station.md, "Settlement").
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
-  // Signals are taken by a thread of ours (sigwait), so block them before DDS starts threads.
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  // Signals are taken by a thread of ours, so block them before DDS starts threads.
+  kit::StopSignals signals;
 
   try {
     const auto vendor = bus::parse_vendor(vendor_name);
@@ -123,20 +129,21 @@ int main(int argc, char** argv) {
         return 2;
       }
     }
-    opt.synthetic_source = source == "synthetic";
+    opt.source = source == "capsule"     ? station::Source::capsule
+                 : source == "synthetic" ? station::Source::synthetic
+                                         : station::Source::none;
     opt.stream = relay::synthetic_stream_for(scenario);
     if (rate_hz > 0) opt.stream.sample_rate_hz = rate_hz;
+    opt.bridge.format = scenario.packing;
+    opt.bridge.max_payload_octets = static_cast<std::size_t>(scenario.radio.max_rf_payload_bytes);
+    opt.surface.capsule_id = opt.bridge.capsule_id;
+    opt.surface.backfill_after_s =
+        std::max(opt.surface.backfill_after_s,
+                 opt.loss_timeout_per_hop_s * static_cast<double>(configs.size()));
+    if (!run_dir.empty()) opt.delivered_log_path = run_dir + "/surface.sdlog";
     station::StationHost host(scenario, std::move(hosted), opt);
-    std::thread signals([&] {
-      int sig = 0;
-      sigwait(&set, &sig);
-      host.request_stop();
-    });
-    const int rc = host.run();
-    // Wake the signal thread if the run ended on its own.
-    pthread_kill(signals.native_handle(), SIGTERM);  // NOLINT(bugprone-bad-signal-to-kill-thread)
-    signals.join();
-    return rc;
+    signals.on_stop([&](int) { host.request_stop(); });
+    return host.run();
   } catch (const relay::ScenarioError& e) {
     std::fprintf(stderr, "ridanet-relay: %s\n", e.what());
     return 2;

@@ -1,16 +1,14 @@
 // The stations one ridanet-relay process hosts, each its own DDS participant (or, with
 // HostOptions::shared_participant, all on one participant of the process), driven by one
-// real-time loop. A station writes its transmissions in partition air.K and reads them with one
-// reader over the partitions air.J of every neighbour it can hear; the writer a match or
-// liveliness event is about is mapped back to its station by its partition, so DDS liveliness
-// tells it which neighbour died. The process has one run-control reader for all its stations.
+// real-time loop. Per station: its share of the air (station_air.hpp), the DDS-free engine
+// (relay/station.hpp) and, at the ends of the string, a role app (role_app.hpp): the BHA and
+// surface bridges between topics and radio packets, or the radio-only synthetic load. The
+// process follows the launcher's run control once (services/kit/run_follower.hpp).
 // Frames are stamped in model time; a decision about model time t is taken once the real clock
 // has passed t plus a guard that absorbs DDS delivery (../shared/DESIGN.md, "Link model").
 #pragma once
 
-#include <atomic>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,8 +16,17 @@
 #include "relay/station_config.hpp"
 #include "relay/synthetic_source.hpp"
 #include "services/bus/vendor.hpp"
+#include "services/relay_station/bha_bridge.hpp"
+#include "services/relay_station/surface_bridge.hpp"
 
 namespace ridanet::station {
+
+// What the ends of the string carry.
+enum class Source {
+  capsule,    // bridges: bha/imu, bha/encoder, motor status up; commands, backfill down
+  synthetic,  // radio-only load generator and its accounting (not an IMU)
+  none,       // the radio alone
+};
 
 struct HostOptions {
   bus::Vendor vendor = bus::Vendor::cyclonedds;
@@ -47,9 +54,13 @@ struct HostOptions {
   // covers 864 us / time scale of lag and the retry's 320 us are worth as much more.
   double ack_slack_real_s = -1.0;
   double stats_period_s = 0.5;
-  // BHA: send the synthetic stream (relay/synthetic_source.hpp); surface: account for it.
-  bool synthetic_source = true;
-  relay::SyntheticStreamParams stream;
+  Source source = Source::synthetic;
+  relay::SyntheticStreamParams stream;  // synthetic
+  BridgeParams bridge;                  // capsule, BHA end
+  SurfaceParams surface;                // capsule, surface end
+  // The surface's log of every sample it delivered (capsule source; empty: none). `ridanet
+  // verify` compares it with the capsule's own log.
+  std::string delivered_log_path;
   // Model seconds before an undelivered sequence counts missing (unless a later one arrived
   // first). At least 50 ms per hop of the string: a packet's latency grows with the hops
   // (measured 15 ms per hop at 200 stations, 20.5 ms at 400, UART included), and a timeout

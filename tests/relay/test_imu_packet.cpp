@@ -5,10 +5,12 @@
 // 1 checksum) and the standard (MHR 9 + FCS 2, SHR+PHR 6).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <random>
 
+#include "relay/crc.hpp"
 #include "relay/imu_packet.hpp"
 #include "relay/layer_overhead.hpp"
 
@@ -81,6 +83,72 @@ TEST(ImuPacket, RoundTripWithinHalfLsb) {
       EXPECT_EQ(b.encoder_counts, a.encoder_counts);
     }
   }
+}
+
+// The capsule's packets carry the samples' own times (the time block): 24-octet header, so
+// (100 - 28) / 40 = 1 sample with its encoder count, (100 - 28) / 36 = 2 without.
+TEST(ImuPacket, TimeBlockRoundTripsAndCostsTwelveOctets) {
+  EXPECT_EQ(samples_per_packet(PacketFormat{SampleEncoding::adis16488a_32, true, true}, 100), 1u);
+  EXPECT_EQ(samples_per_packet(PacketFormat{SampleEncoding::adis16488a_32, false, true}, 100), 2u);
+  std::mt19937_64 rng(5);
+  ImuPacket p;
+  p.format = {SampleEncoding::adis16488a_32, false, true};
+  p.stream_id = 1;
+  p.backfill = true;
+  p.increment_form = true;
+  p.first_sample_index = 77;
+  p.first_sample_time_ns = 0x0123456789ABCDEFull;
+  p.interval_ns = 200'000'000;
+  p.samples = {sample(rng), sample(rng)};
+  const auto bytes = encode_imu_packet(p);
+  EXPECT_EQ(bytes.size(), 24u + 72u + 4u);
+  const auto r = decode_imu_packet(bytes);
+  ASSERT_TRUE(r.ok()) << to_string(r.error);
+  EXPECT_TRUE(r.packet.format.timed);
+  EXPECT_TRUE(r.packet.backfill);
+  EXPECT_TRUE(r.packet.increment_form);
+  EXPECT_EQ(r.packet.first_sample_time_ns, p.first_sample_time_ns);
+  EXPECT_EQ(r.packet.interval_ns, p.interval_ns);
+  EXPECT_EQ(r.packet.sample_time_ns(1), p.first_sample_time_ns + 200'000'000ull);
+  // Untimed packets keep the 12-octet header.
+  p.format.timed = false;
+  EXPECT_EQ(encode_imu_packet(p).size(), 12u + 72u + 4u);
+}
+
+// A source that publishes quantised samples crosses the radio bit for bit: the packet returns
+// exactly the quantised doubles.
+TEST(ImuPacket, QuantisedSamplesCrossBitForBit) {
+  std::mt19937_64 rng(11);
+  for (auto enc :
+       {SampleEncoding::adis16488a_16, SampleEncoding::adis16488a_32, SampleEncoding::float32}) {
+    const PacketFormat f{enc, true, true};
+    for (int trial = 0; trial < 200; ++trial) {
+      const auto q = quantised(sample(rng), f);
+      ImuPacket p;
+      p.format = f;
+      p.samples = {q};
+      const auto back = decode_imu_packet(encode_imu_packet(p)).packet.samples.at(0);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(back.gyro_radps[k]),
+                  std::bit_cast<std::uint64_t>(q.gyro_radps[k]));
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(back.accel_mps2[k]),
+                  std::bit_cast<std::uint64_t>(q.accel_mps2[k]));
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(back.mag_gauss[k]),
+                  std::bit_cast<std::uint64_t>(q.mag_gauss[k]));
+      }
+    }
+  }
+}
+
+TEST(ImuPacket, UnknownFlagBitsAreRefused) {
+  ImuPacket p;
+  p.samples = {PackedImuSample{}};
+  auto bytes = encode_imu_packet(p);
+  bytes[3] = 0x80;
+  const std::size_t body = bytes.size() - 4;
+  const auto crc = crc32(std::span<const std::uint8_t>(bytes).first(body));
+  for (std::size_t i = 0; i < 4; ++i) bytes[body + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  EXPECT_EQ(decode_imu_packet(bytes).error, PacketDecodeError::bad_format);
 }
 
 TEST(ImuPacket, Crc32CatchesCorruption) {

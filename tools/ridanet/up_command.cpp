@@ -1,8 +1,10 @@
-// ridanet up: launch a virtual drill string (one ridanet-relay process per station, or several
-// stations per process for long strings), wait until every station hears its neighbours, start
-// the run, show it live, stop it, and leave a run folder: the scenario used, each process' log
-// and summary.json. Every child is stopped on Ctrl-C, on --duration, and dies with the launcher
-// if the launcher is killed (PR_SET_PDEATHSIG).
+// ridanet up: launch a virtual drill string and run it. Phases: plan (scenario, link budget, run
+// folder, command key), launch (relay processes and, with the capsule source, the motor,
+// capsule and navigator services: up_launch.hpp), wait until every station hears its
+// neighbours, start (one epoch for all in sim/run_control), watch live (run_watch.hpp), stop,
+// collect (every station's frozen report, the services' own files) and summarise. Every child
+// is stopped on Ctrl-C, on --duration, and dies with the launcher if the launcher is killed
+// (PR_SET_PDEATHSIG).
 #include <signal.h>
 #include <unistd.h>
 
@@ -17,15 +19,21 @@
 #include <mutex>
 #include <thread>
 
+#include "bha/command_auth.hpp"
 #include "relay/chain_budget.hpp"
 #include "relay/scenario_writer.hpp"
 #include "services/bus/participant.hpp"
-#include "services/relay_station/model_clock.hpp"
-#include "services/topics.hpp"
+#include "services/kit/endpoints.hpp"
+#include "services/kit/model_clock.hpp"
+#include "services/kit/stop_signals.hpp"
 #include "tools/ridanet/commands.hpp"
 #include "tools/ridanet/measure_view.hpp"
+#include "tools/ridanet/nav_view.hpp"
 #include "tools/ridanet/process_group.hpp"
+#include "tools/ridanet/run_summary.hpp"
+#include "tools/ridanet/run_watch.hpp"
 #include "tools/ridanet/scenario_options.hpp"
+#include "tools/ridanet/up_launch.hpp"
 #include "tools/ridanet/virtual_run.hpp"
 
 namespace ridanet::cli {
@@ -33,15 +41,15 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono;
-using station::monotonic_ns;
+using kit::monotonic_ns;
 
 struct UpOptions {
   ScenarioOptions scenario;
-  std::string source = "synthetic";
+  std::string source = "capsule";
   std::optional<double> rate_hz;
   std::string dds = "cyclonedds";
   std::string air = "dds";  // dds: relay processes on the bus; virtual: the in-process model
-  double duration_s = 30.0;
+  std::optional<double> duration_s;  // default: 120 s with the capsule, 30 s otherwise
   double time_scale = 1.0;
   std::string summary;
   std::string run_dir;
@@ -56,6 +64,12 @@ struct UpOptions {
   bool fixed_routes = false;
   double guard_ms = 0.0;       // 0: ridanet-relay's default
   double ack_slack_ms = -1.0;  // < 0: ridanet-relay's default
+  // Capsule source: the sensor, and the navigator's stop plan.
+  std::string imu = "memsense";
+  double alignment_s = 30.0;
+  double rida_after_s = 40.0;
+  double rida_duration_s = 60.0;
+  bool no_rotation = false;
 };
 
 std::string self_dir() {
@@ -67,12 +81,6 @@ std::string timestamp() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
   return buf;
-}
-
-bus::Vendor vendor_for(const std::string& dds, std::size_t process_index) {
-  if (dds == "mixed")
-    return process_index % 2 == 0 ? bus::Vendor::cyclonedds : bus::Vendor::fastdds;
-  return *bus::parse_vendor(dds);
 }
 
 // Up to 24 stations, one process each (a station can be killed and restarted alone). Longer
@@ -103,83 +111,6 @@ std::string why_not(const relay::Scenario& s, const relay::HopBudget& h) {
       h.path_loss_db, h.distance_m, h.rx_power_dbm, -h.margin_db);
 }
 
-class Monitor {
- public:
-  explicit Monitor(bus::Participant& p)
-      : stats_(p.reader<StationStats>(topics::kStationStats, topics::stats_qos())),
-        stream_(p.reader<StreamStats>(topics::kStreamStats, topics::stats_qos())) {
-    stats_.on_data([this](const StationStats& s, const bus::SampleInfo&) {
-      std::lock_guard lk(mu_);
-      stations_[s.station_id] = {s, monotonic_ns()};
-      cv_.notify_all();
-    });
-    stream_.on_data([this](const StreamStats& s, const bus::SampleInfo&) {
-      std::lock_guard lk(mu_);
-      streams_[s.stream_id] = s;
-      cv_.notify_all();
-    });
-  }
-  // Stations whose neighbours all match, of n.
-  std::size_t ready(std::size_t n) {
-    std::lock_guard lk(mu_);
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      auto it = stations_.find(static_cast<uint32_t>(i));
-      if (it != stations_.end() &&
-          it->second.first.neighbours_heard >= it->second.first.neighbours_expected)
-        ++k;
-    }
-    return k;
-  }
-  // True when each of stations 0..n-1 reported after `since` (CLOCK_MONOTONIC ns).
-  bool all_reported_since(std::size_t n, int64_t since) {
-    std::lock_guard lk(mu_);
-    for (std::size_t i = 0; i < n; ++i) {
-      auto it = stations_.find(static_cast<uint32_t>(i));
-      if (it == stations_.end() || it->second.second < since) return false;
-    }
-    return true;
-  }
-  bool wait(const std::function<bool()>& pred, int64_t until_mono) {
-    std::unique_lock lk(mu_);
-    return cv_.wait_until(lk, steady_clock::time_point(nanoseconds(until_mono)), [&] {
-      lk.unlock();
-      const bool r = pred();
-      lk.lock();
-      return r;
-    });
-  }
-  void notify() { cv_.notify_all(); }
-  std::vector<StreamStats> streams() {
-    std::lock_guard lk(mu_);
-    std::vector<StreamStats> v;
-    for (auto& [id, s] : streams_) v.push_back(s);
-    return v;
-  }
-  std::vector<StationView> stations() {
-    std::lock_guard lk(mu_);
-    std::vector<StationView> v;
-    const int64_t now = monotonic_ns();
-    for (auto& [id, s] : stations_)
-      v.push_back({s.first, static_cast<double>(now - s.second) * 1e-9});
-    return v;
-  }
-  std::optional<StreamStats> stream(uint32_t id) {
-    std::lock_guard lk(mu_);
-    auto it = streams_.find(id);
-    if (it == streams_.end()) return std::nullopt;
-    return it->second;
-  }
-
- private:
-  std::mutex mu_;
-  std::condition_variable cv_;
-  std::map<uint32_t, std::pair<StationStats, int64_t>> stations_;
-  std::map<uint32_t, StreamStats> streams_;
-  bus::Reader<StationStats> stats_;
-  bus::Reader<StreamStats> stream_;
-};
-
 nlohmann::json link_budget_json(const relay::ChainBudget& budget) {
   nlohmann::json hops = nlohmann::json::array();
   for (const auto& h : budget.hops)
@@ -198,15 +129,16 @@ void write_summary(const UpOptions& o, const fs::path& dir, const nlohmann::json
 
 // --air virtual: no processes, no DDS; the model's answer for the same string and seeds.
 void run_up_virtual(const UpOptions& o, const relay::Scenario& s, const relay::ChainBudget& budget,
-                    const fs::path& dir) {
+                    const fs::path& dir, double duration_s) {
   if (o.source != "synthetic") {
-    fmt::print(stderr, "ridanet up: --air virtual needs --source synthetic\n");
+    fmt::print(stderr, "ridanet up: --air virtual needs --source synthetic (the virtual air "
+                       "carries the radio-only load, not the capsule's processes)\n");
     throw Exit{2};
   }
   if (!o.quiet)
     fmt::print(stderr, "ridanet up: {} stations in the virtual air, {:.0f} s (model)\n", s.stations,
-               o.duration_s);
-  const auto r = run_virtual_air(s, {o.duration_s, o.seed, o.queue, o.fixed_routes});
+               duration_s);
+  const auto r = run_virtual_air(s, {duration_s, o.seed, o.queue, o.fixed_routes});
   std::vector<StationView> views;
   for (const auto& st : r.stations) views.push_back({st, 0.0});
   auto j = summary_json(r.streams, views, r.model_time_s);
@@ -224,11 +156,20 @@ void run_up_virtual(const UpOptions& o, const relay::Scenario& s, const relay::C
   if (!check_accounting(r.streams).ok()) throw Exit{1};
 }
 
-void run_up(UpOptions& o) {
+// Phase 1: the scenario, the link budget's verdict, the run folder.
+struct Plan {
+  relay::Scenario scenario;
+  relay::ChainBudget budget;
+  fs::path dir;
+  std::string scenario_file;
+  double duration_s = 0.0;
+};
+
+Plan plan_run(UpOptions& o) {
+  Plan pl;
   if (o.rate_hz) o.scenario.sample_rate_hz = o.rate_hz;
-  relay::Scenario s;
   try {
-    s = build_scenario(o.scenario);
+    pl.scenario = build_scenario(o.scenario);
   } catch (const relay::ScenarioError& e) {
     fmt::print(stderr, "ridanet up: {}\n", e.what());
     throw Exit{2};
@@ -237,12 +178,25 @@ void run_up(UpOptions& o) {
     fmt::print(stderr, "ridanet up: --dds '{}': use cyclonedds, fastdds or mixed\n", o.dds);
     throw Exit{2};
   }
-  const auto budget = relay::evaluate_chain(s, o.seed);
-  if (!budget.connected) {
-    for (const auto& h : budget.hops)
+  pl.duration_s = o.duration_s.value_or(o.source == "capsule" ? 120.0 : 30.0);
+  if (o.source == "capsule" && o.air == "dds") {
+    const double r = pl.scenario.sample_rate_hz;
+    const double per = 150.0 / r;
+    if (r <= 0 || std::abs(per - std::round(per)) > 1e-9 || std::fmod(std::round(per), 3.0) != 0) {
+      fmt::print(stderr,
+                 "ridanet up: sample rate {} Hz: with --source capsule it must divide the "
+                 "capsule's 150 Hz by a multiple of 3 (50, 25, 10, 5, 2, 1 Hz ...), so every "
+                 "output interval is a whole number of nanoseconds\n",
+                 r);
+      throw Exit{2};
+    }
+  }
+  pl.budget = relay::evaluate_chain(pl.scenario, o.seed);
+  if (!pl.budget.connected) {
+    for (const auto& h : pl.budget.hops)
       if (!h.closes)
         fmt::print(stderr, "ridanet up: hop {} (station {} -> {}) does not close: {}\n", h.index,
-                   h.index, h.index + 1, why_not(s, h));
+                   h.index, h.index + 1, why_not(pl.scenario, h));
     if (!o.force) {
       fmt::print(stderr,
                  "ridanet up: refusing a string the link budget says cannot connect "
@@ -250,129 +204,71 @@ void run_up(UpOptions& o) {
       throw Exit{2};
     }
   }
-  const auto n = static_cast<std::size_t>(s.stations);
-  int per = o.stations_per_process;
-  if (per <= 0) per = stations_per_process_for(n);
+  pl.dir = o.run_dir.empty() ? fs::path("runs") / timestamp() : fs::path(o.run_dir);
+  fs::create_directories(pl.dir / "logs");
+  pl.scenario_file = (pl.dir / "scenario.toml").string();
+  relay::write_scenario_file(pl.scenario, pl.scenario_file);
+  return pl;
+}
 
-  const fs::path dir = o.run_dir.empty() ? fs::path("runs") / timestamp() : fs::path(o.run_dir);
-  fs::create_directories(dir / "logs");
-  const std::string scenario_file = (dir / "scenario.toml").string();
-  relay::write_scenario_file(s, scenario_file);
-
-  if (o.air == "virtual") {
-    run_up_virtual(o, s, budget, dir);
-    return;
+// Phase 2: every process of the string, and who is who (processes.json) for an operator or a
+// test that wants to kill or restart one.
+void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& group) {
+  LaunchOptions lo;
+  lo.bin_dir = self_dir();
+  lo.run_dir = pl.dir.string();
+  lo.scenario_file = pl.scenario_file;
+  lo.dds = o.dds;
+  lo.source = o.source;
+  lo.domain = o.domain;
+  lo.run_id = run_id;
+  const auto n = static_cast<std::size_t>(pl.scenario.stations);
+  lo.stations_per_process = o.stations_per_process > 0 ? o.stations_per_process : stations_per_process_for(n);
+  lo.participant = o.participant;
+  lo.seed = o.seed;
+  lo.queue = o.queue;
+  lo.fixed_routes = o.fixed_routes;
+  lo.time_scale = o.time_scale;
+  lo.guard_ms = o.guard_ms;
+  lo.ack_slack_ms = o.ack_slack_ms;
+  lo.imu = o.imu;
+  lo.sample_rate_hz = pl.scenario.sample_rate_hz;
+  lo.encoding = std::string(relay::sample_encoding_name(pl.scenario.packing.encoding));
+  lo.alignment_s = o.alignment_s;
+  lo.rida_after_s = o.rida_after_s;
+  lo.rida_duration_s = o.rida_duration_s;
+  lo.no_rotation = o.no_rotation;
+  if (o.source == "capsule") {
+    // A per-run key, 0600 in the run folder: the motor accepts only commands signed with it.
+    lo.key_file = (pl.dir / "motor.key").string();
+    bha::write_command_key_file(lo.key_file, bha::generate_command_key());
   }
+  for (const auto& c : launch_plan(lo, pl.scenario)) group.start(c);
+  nlohmann::json procs = nlohmann::json::array();
+  for (const auto& c : group.children())
+    procs.push_back(
+        {{"name", c.spec.name}, {"pid", c.pid}, {"argv", c.spec.argv}, {"log", c.spec.log_path}});
+  std::ofstream(pl.dir / "processes.json")
+      << nlohmann::json{{"run_id", run_id}, {"launcher_pid", getpid()}, {"processes", procs}}.dump(2)
+      << "\n";
+}
 
-  // Signals go to our own thread; children unblock them before exec.
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  std::atomic<bool> interrupted{false};
-
-  const auto launcher_vendor =
-      o.dds == "mixed" ? bus::Vendor::cyclonedds : *bus::parse_vendor(o.dds);
-  auto participant = bus::Participant::create(launcher_vendor, o.domain);
-  Monitor monitor(*participant);
-  auto control = participant->writer<RunControl>(topics::kRunControl, topics::run_control_qos());
-  const uint32_t run_id = static_cast<uint32_t>(getpid());
-  RunControl rc;
-  rc.run_id = run_id;
-  rc.state = RunState::RUN_WAITING;
-  rc.time_scale = o.time_scale;
-  rc.duration_s = o.duration_s;
-  control.write(rc);
-
-  std::thread signals([&] {
-    int sig = 0;
-    sigwait(&set, &sig);
-    interrupted = true;
-    monitor.notify();
-  });
-  struct SignalJoin {
-    std::thread& t;
-    ~SignalJoin() {
-      // SIGTERM is blocked and taken by sigwait in that thread: this wakes it, it kills nothing.
-      pthread_kill(t.native_handle(), SIGTERM);  // NOLINT(bugprone-bad-signal-to-kill-thread)
-      t.join();
-    }
-  } join{signals};
-
-  ProcessGroup group;
-  const std::string relay_bin = self_dir() + "/ridanet-relay";
-  std::size_t proc = 0;
-  for (std::size_t first = 0; first < n; first += static_cast<std::size_t>(per), ++proc) {
-    const std::size_t last = std::min(n - 1, first + static_cast<std::size_t>(per) - 1);
-    const std::string range =
-        first == last ? std::to_string(first) : fmt::format("{}-{}", first, last);
-    const auto v = vendor_for(o.dds, proc);
-    ChildSpec c;
-    c.name = "relay-" + range;
-    c.argv = {relay_bin,
-              "--scenario",
-              scenario_file,
-              "--stations",
-              range,
-              "--dds",
-              std::string(bus::to_string(v)),
-              "--domain",
-              std::to_string(o.domain),
-              "--run-id",
-              std::to_string(run_id),
-              "--source",
-              o.source,
-              "--seed",
-              std::to_string(o.seed),
-              "--queue",
-              std::to_string(o.queue),
-              "--stats-period-s",
-              "0.5"};
-    // The relays learn the time scale from run control at the start; they are told it here too
-    // so that slack given in real time converts to model time before the run.
-    c.argv.insert(c.argv.end(), {"--time-scale", fmt::format("{}", o.time_scale)});
-    if (o.fixed_routes) c.argv.emplace_back("--fixed-routes");
-    c.argv.insert(c.argv.end(), {"--participant", o.participant});
-    if (o.guard_ms > 0) c.argv.insert(c.argv.end(), {"--guard-ms", fmt::format("{}", o.guard_ms)});
-    if (o.ack_slack_ms >= 0)
-      c.argv.insert(c.argv.end(), {"--ack-slack-ms", fmt::format("{}", o.ack_slack_ms)});
-    c.log_path = (dir / "logs" / (c.name + ".log")).string();
-    group.start(c);
-  }
+// Phase 3: until every station hears all its neighbours. Returns the time it took.
+double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessGroup& group,
+                    const std::atomic<bool>& interrupted) {
   const auto t_launch = steady_clock::now();
-  // Who is who, for an operator (or a test) who wants to kill or restart one station.
-  {
-    nlohmann::json procs = nlohmann::json::array();
-    for (const auto& c : group.children())
-      procs.push_back(
-          {{"name", c.spec.name}, {"pid", c.pid}, {"argv", c.spec.argv}, {"log", c.spec.log_path}});
-    std::ofstream(dir / "processes.json")
-        << nlohmann::json{{"run_id", run_id}, {"launcher_pid", getpid()}, {"processes", procs}}
-               .dump(2)
-        << "\n";
-  }
-  if (!o.quiet)
-    fmt::print(stderr, "ridanet up: {} stations in {} processes ({}), run folder {}\n", n, proc,
-               o.dds, dir.string());
-
-  // Wait until every station hears all its neighbours.
-  const double match_timeout =
+  const double timeout_s =
       o.match_timeout_s > 0 ? o.match_timeout_s : 30.0 + 0.2 * static_cast<double>(n);
-  const int64_t match_deadline = monotonic_ns() + static_cast<int64_t>(match_timeout * 1e9);
+  const auto deadline = t_launch + duration_cast<steady_clock::duration>(duration<double>(timeout_s));
   std::size_t shown = SIZE_MAX;
-  bool all_ready = false;
   while (!interrupted) {
-    const auto k = monitor.ready(n);
+    const auto k = watch.ready(n);
     if (k != shown && !o.quiet) {
       fmt::print(stderr, "  matched {}/{} stations\n", k, n);
       shown = k;
     }
-    if (k == n) {
-      all_ready = true;
-      break;
-    }
-    if (monotonic_ns() > match_deadline) break;
+    if (k == n) return duration<double>(steady_clock::now() - t_launch).count();
+    if (steady_clock::now() > deadline) break;
     const int exited = group.wait_any(milliseconds(0));
     if (exited >= 0) {
       const auto& c = group.children()[static_cast<std::size_t>(exited)];
@@ -380,36 +276,82 @@ void run_up(UpOptions& o) {
                  c.status, c.spec.log_path);
       throw Exit{1};
     }
-    monitor.wait([&] { return interrupted || monitor.ready(n) != shown; },
-                 monotonic_ns() + 200'000'000);
+    watch.stations.wait_until([&] { return interrupted || watch.ready(n) != shown; },
+                              steady_clock::now() + milliseconds(200));
   }
   if (interrupted) throw Exit{130};
-  if (!all_ready) {
-    fmt::print(stderr, "ridanet up: only {}/{} stations matched their neighbours within {:.0f} s\n",
-               monitor.ready(n), n, match_timeout);
-    // Discovery among one participant per station grows with their number squared; on 2 cores
-    // 400 of them did not always finish (measured: 25 s idle, 208 s, or 368/400 in 300 s).
-    if (o.participant == "station" && n > 200)
-      fmt::print(stderr,
-                 "ridanet up: {} stations are {} DDS participants; --participant process lets the "
-                 "stations of each relay process share one\n",
-                 n, n);
-    throw Exit{1};
+  fmt::print(stderr, "ridanet up: only {}/{} stations matched their neighbours within {:.0f} s\n",
+             watch.ready(n), n, timeout_s);
+  // Discovery among one participant per station grows with their number squared; on 2 cores
+  // 400 of them did not always finish (measured: 25 s idle, 208 s, or 368/400 in 300 s).
+  if (o.participant == "station" && n > 200)
+    fmt::print(stderr,
+               "ridanet up: {} stations are {} DDS participants; --participant process lets the "
+               "stations of each relay process share one\n",
+               n, n);
+  throw Exit{1};
+}
+
+std::string live_text(RunWatch& watch, double elapsed_s, bool capsule) {
+  std::string text = render_view(watch.stream_list(), watch.station_views(), elapsed_s);
+  if (!capsule) return text;
+  std::optional<NavState> nav;
+  if (auto v = watch.nav.samples(); !v.empty()) nav = v.front();
+  std::optional<MotorStatus> motor;
+  if (auto v = watch.motor_at_surface.samples(); !v.empty()) motor = v.front();
+  text += "\n" + render_nav_line(nav) + "\n" + render_motor_line(motor);
+  if (auto line = render_survey_line(watch.surveys()); !line.empty()) text += "\n" + line;
+  return text;
+}
+
+void run_up(UpOptions& o) {
+  auto pl = plan_run(o);
+  const auto n = static_cast<std::size_t>(pl.scenario.stations);
+  if (o.air == "virtual") {
+    run_up_virtual(o, pl.scenario, pl.budget, pl.dir, pl.duration_s);
+    return;
   }
-  const double startup_s = duration<double>(steady_clock::now() - t_launch).count();
+  const bool capsule = o.source == "capsule";
+  // Signals go to our own thread; children unblock them before exec.
+  kit::StopSignals signals;
+  std::atomic<bool> interrupted{false};
+  const auto launcher_vendor =
+      o.dds == "mixed" ? bus::Vendor::cyclonedds : *bus::parse_vendor(o.dds);
+  auto participant = bus::Participant::create(launcher_vendor, o.domain);
+  RunWatch watch(*participant);
+  auto control = kit::open_writer(*participant, topics::run_control);
+  const auto run_id = static_cast<uint32_t>(getpid());
+  RunControl rc;
+  rc.run_id = run_id;
+  rc.state = RunState::RUN_WAITING;
+  rc.time_scale = o.time_scale;
+  rc.duration_s = pl.duration_s;
+  control.write(rc);
+  signals.on_stop([&](int) {
+    interrupted = true;
+    watch.notify();
+  });
+
+  ProcessGroup group;
+  launch(o, pl, run_id, group);
+  if (!o.quiet)
+    fmt::print(stderr, "ridanet up: {} stations in {} processes ({}, source {}), run folder {}\n",
+               n, group.children().size(), o.dds, o.source, pl.dir.string());
+  const double startup_s = wait_matched(o, n, watch, group, interrupted);
   if (!o.quiet)
     fmt::print(stderr, "ridanet up: all matched after {:.2f} s; running {:.0f} s (model)\n",
-               startup_s, o.duration_s);
+               startup_s, pl.duration_s);
 
-  // Start: everyone shares this epoch on CLOCK_MONOTONIC.
+  // Phase 4: start. Everyone shares this epoch on CLOCK_MONOTONIC.
   const int64_t epoch = monotonic_ns() + 300'000'000;
   rc.state = RunState::RUN_RUNNING;
   rc.start_time_ns = static_cast<uint64_t>(epoch);
   control.write(rc);
-  const station::ModelClock clock(epoch, o.time_scale);
-  const int64_t end = clock.monotonic_for(static_cast<int64_t>(o.duration_s * 1e9));
+  const kit::ModelClock clock(epoch, o.time_scale);
+  const int64_t end = clock.monotonic_for(static_cast<int64_t>(pl.duration_s * 1e9));
   const bool tty = isatty(STDOUT_FILENO) != 0;
   int64_t next_view = epoch + 1'000'000'000;
+  const auto mono_tp = [](int64_t m) { return steady_clock::time_point(nanoseconds(m)); };
   while (!interrupted && monotonic_ns() < end) {
     const int exited = group.wait_any(milliseconds(0));
     if (exited >= 0) {
@@ -419,53 +361,67 @@ void run_up(UpOptions& o) {
     }
     if (monotonic_ns() >= next_view) {
       if (!o.quiet) {
-        const auto text = render_view(monitor.streams(), monitor.stations(),
-                                      static_cast<double>(clock.now()) * 1e-9);
-        fmt::print("{}{}\n", tty ? "\x1b[H\x1b[2J" : "", text);
+        fmt::print("{}{}\n", tty ? "\x1b[H\x1b[2J" : "",
+                   live_text(watch, static_cast<double>(clock.now()) * 1e-9, capsule));
         std::fflush(stdout);
       }
       next_view += 1'000'000'000;
     }
-    monitor.wait([&] { return interrupted.load(); }, std::min(end, next_view));
+    watch.stations.wait_until([&] { return interrupted.load(); }, mono_tp(std::min(end, next_view)));
   }
-  // Stop: stations freeze at the stop and keep repeating their final numbers.
+
+  // Phase 5: stop. Stations freeze at the stop and keep repeating their final numbers; the
+  // services write their own files and exit.
   const int64_t stop_mono = monotonic_ns();
+  const auto stop_seen = steady_clock::now();
   const int64_t stop_model = clock.model_at(stop_mono);
   rc.state = RunState::RUN_STOPPING;
   control.write(rc);
-  const bool final_ok = monitor.wait(
+  watch.freeze_deadlines();
+  const uint32_t stream_id = 1;  // the capsule's stream, or the synthetic one
+  const bool final_ok = watch.stations.wait_until(
       [&] {
-        auto st = monitor.stream(1);
-        return o.source != "synthetic" ||
-               (st && static_cast<int64_t>(st->report_time_ns) >= stop_model);
+        auto st = watch.streams.get(stream_id);
+        return o.source == "none" || (st && static_cast<int64_t>(st->report_time_ns) >= stop_model);
       },
-      monotonic_ns() + 5'000'000'000);
+      steady_clock::now() + seconds(5));
   // Every station's frozen report (sent after the stop) must be in before the summary is made.
-  monitor.wait([&] { return monitor.all_reported_since(n, stop_mono); },
-               monotonic_ns() + 5'000'000'000);
-  auto streams = monitor.streams();
-  auto stations = monitor.stations();
+  watch.stations.wait_until([&] { return watch.all_reported_since(n, stop_seen); },
+                            steady_clock::now() + seconds(5));
+  auto streams = watch.stream_list();
+  auto stations = watch.station_views();
+  // The services end on the stop by themselves, after writing their files.
+  const auto services_deadline = steady_clock::now() + seconds(10);
+  for (std::size_t i = 0; i < group.children().size(); ++i) {
+    const auto& c = group.children()[i];
+    if (c.spec.name.rfind("relay-", 0) == 0) continue;
+    while (!group.children()[i].exited && steady_clock::now() < services_deadline)
+      group.wait_any(milliseconds(100));
+  }
   group.stop_all();
 
+  // Phase 6: the summary.
   auto j = summary_json(streams, stations, static_cast<double>(stop_model) * 1e-9);
-  j["run"] = {{"scenario", s.name},
-              {"run_dir", dir.string()},
+  j["run"] = {{"scenario", pl.scenario.name},
+              {"run_dir", pl.dir.string()},
               {"air", "dds"},
               {"dds", o.dds},
+              {"source", o.source},
               {"stations", n},
               {"hops", n - 1},
-              {"processes", proc},
+              {"processes", group.children().size()},
               {"time_scale", o.time_scale},
               {"fixed_routes", o.fixed_routes},
               {"duration_s", static_cast<double>(stop_model) * 1e-9},
               {"startup_to_all_matched_s", startup_s},
               {"interrupted", interrupted.load()},
               {"final_stream_report", final_ok}};
-  j["link_budget"] = link_budget_json(budget);
-  const std::string summary_path = o.summary.empty() ? (dir / "summary.json").string() : o.summary;
-  write_summary(o, dir, j);
+  j["link_budget"] = link_budget_json(pl.budget);
+  if (capsule) add_capsule_blocks(j, watch, pl.dir);
+  const std::string summary_path = o.summary.empty() ? (pl.dir / "summary.json").string() : o.summary;
+  write_summary(o, pl.dir, j);
   if (!o.quiet) {
-    fmt::print("{}\n", render_view(streams, stations, static_cast<double>(stop_model) * 1e-9));
+    fmt::print("{}\n", live_text(watch, static_cast<double>(stop_model) * 1e-9, capsule));
     fmt::print(stderr, "ridanet up: summary in {}\n", summary_path);
   }
   if (!final_ok) {
@@ -485,13 +441,27 @@ void add_up_command(CLI::App& app) {
       app.add_subcommand("up", "Launch a virtual drill string, run it, show it live, summarise it");
   static UpOptions o;
   // A flag given twice takes its last value, so wrappers can pass defaults that users override
-  // (deploy/run.sh passes --duration 60; `bash deploy/run.sh --duration 300` wins).
+  // (deploy/run.sh passes --duration; `bash deploy/run.sh --duration 300` wins).
   cmd->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   add_scenario_options(*cmd, o.scenario);
-  cmd->add_option("--source", o.source, "BHA data: synthetic IMU stream, or none")
-      ->check(CLI::IsMember({"synthetic", "none"}))
+  cmd->add_option("--source", o.source,
+                  "capsule: the whole system (capsule, motor, relays as bridges, navigator); "
+                  "synthetic: a radio-only load (not an IMU); none: the radio alone")
+      ->check(CLI::IsMember({"capsule", "synthetic", "none"}))
       ->capture_default_str();
-  cmd->add_option("--rate-hz", o.rate_hz, "Synthetic sample rate (overrides the scenario's)");
+  cmd->add_option("--imu", o.imu, "Capsule sensor preset: memsense, adis16488a, stim300")
+      ->check(CLI::IsMember({"memsense", "adis16488a", "stim300"}))
+      ->capture_default_str();
+  cmd->add_option("--rate-hz", o.rate_hz,
+                  "Samples per second over the radio (overrides the scenario's)");
+  cmd->add_option("--alignment-s", o.alignment_s, "Navigator: static data for the coarse alignment")
+      ->capture_default_str();
+  cmd->add_option("--rida-after-s", o.rida_after_s,
+                  "Navigator: command the R-IDA rotation once a stop is static this long")
+      ->capture_default_str();
+  cmd->add_option("--rida-duration-s", o.rida_duration_s, "Navigator: R-IDA rotation length")
+      ->capture_default_str();
+  cmd->add_flag("--no-rotation", o.no_rotation, "Navigator: never command a rotation (ZUPT only)");
   cmd->add_option("--dds", o.dds, "cyclonedds, fastdds, or mixed (processes alternate)")
       ->capture_default_str();
   cmd->add_option("--air", o.air,
@@ -499,7 +469,8 @@ void add_up_command(CLI::App& app) {
                   "model (no DDS, faster than real time), the reference a DDS run is judged by")
       ->check(CLI::IsMember({"dds", "virtual"}))
       ->capture_default_str();
-  cmd->add_option("--duration", o.duration_s, "Run length in model seconds")->capture_default_str();
+  cmd->add_option("--duration", o.duration_s,
+                  "Run length in model seconds (default 120 with the capsule, 30 otherwise)");
   cmd->add_option("--time-scale", o.time_scale, "Model seconds per real second")
       ->capture_default_str();
   cmd->add_option("--summary", o.summary, "Also write the summary JSON here");

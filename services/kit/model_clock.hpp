@@ -8,7 +8,7 @@
 
 #include <cstdint>
 
-namespace ridanet::station {
+namespace ridanet::kit {
 
 inline int64_t monotonic_ns() {
   timespec ts{};
@@ -38,4 +38,4 @@ class ModelClock {
   double scale_ = 1.0;
 };
 
-}  // namespace ridanet::station
+}  // namespace ridanet::kit

@@ -1,0 +1,58 @@
+// The surface's ledger of one capsule's samples, by sample sequence number, from what the
+// packets say alone (the surface does not know the source's schedule). A sequence below the
+// highest one delivered and not delivered itself is missing; the first copy of a sequence is
+// delivered, later copies are duplicates; copies that came as backfill (re-sent from the
+// capsule's log) are counted apart. So here sent (as the surface can know it: highest + 1) =
+// delivered + missing by construction — a sanity line; proof of delivery is `ridanet verify`
+// against the capsule's own log.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "relay/phy_constants.hpp"
+#include "relay/stream_accounting.hpp"
+
+namespace ridanet::relay {
+
+struct SequenceRange {
+  std::uint32_t first = 0;
+  std::uint32_t last = 0;  // inclusive
+  [[nodiscard]] std::uint64_t size() const { return static_cast<std::uint64_t>(last) - first + 1; }
+};
+
+struct SampleLedgerStats {
+  std::uint64_t known_sent = 0;  // highest delivered + 1
+  std::uint64_t delivered = 0;   // first copies, live or backfilled
+  std::uint64_t delivered_backfill = 0;
+  std::uint64_t missing = 0;
+  std::uint64_t duplicates = 0;
+  LatencySummary latency;  // sample time -> surface arrival, live first copies only
+};
+
+class SampleLedger {
+ public:
+  enum class Outcome { delivered, duplicate };
+  Outcome on_sample(std::uint32_t sequence, TimeNs sample_time_ns, TimeNs arrival_ns,
+                    bool backfilled);
+
+  [[nodiscard]] SampleLedgerStats stats() const;
+  [[nodiscard]] bool delivered(std::uint32_t sequence) const;
+  // The missing ranges whose samples are older than `older_than_ns` (sample time) — those a
+  // backfill request may ask for — at most `max_ranges` of them, oldest first.
+  [[nodiscard]] std::vector<SequenceRange> missing_ranges(TimeNs older_than_ns,
+                                                          std::size_t max_ranges) const;
+  [[nodiscard]] std::optional<std::uint32_t> highest() const { return highest_; }
+
+ private:
+  std::vector<bool> delivered_;      // index = sequence
+  std::vector<TimeNs> time_;         // sample time, when known (delivered), else estimated
+  std::optional<std::uint32_t> highest_;
+  std::uint64_t delivered_count_ = 0;
+  std::uint64_t backfill_count_ = 0;
+  std::uint64_t duplicates_ = 0;
+  std::vector<TimeNs> latencies_ns_;
+};
+
+}  // namespace ridanet::relay

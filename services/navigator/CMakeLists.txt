@@ -1,0 +1,3 @@
+add_executable(ridanet-navigator main.cpp)
+target_link_libraries(ridanet-navigator PRIVATE ridanet_kit ridanet_bha ridanet_nav ridanet_relay fmt::fmt
+                      nlohmann_json::nlohmann_json ridanet_warnings)

@@ -1,0 +1,341 @@
+// ridanet-navigator: the surface navigator. It reads the samples the relay chain delivered
+// (surface/imu, and the encoder count latched with each, surface/encoder), puts them in sequence
+// order, and runs the online navigator (nav/online_navigator.hpp): stops found in the data,
+// coarse alignment, ZUPT and R-IDA updates, gaps as prediction only. At each stop it sends the
+// R-IDA rotation as a signed command on surface/motor_cmd; it publishes surface/nav_state at
+// 10 Hz of model time (deadline QoS) and surface/survey at the end of each stop. Every sample it
+// consumed goes to RUN_DIR/navigator-input.csv, so `ridanet nav FILE --format increments`
+// replays the run offline; its counters and final state go to RUN_DIR/navigator.json.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "bha/command_auth.hpp"
+#include "bha/imu_flags.hpp"
+#include "nav/imu_simulator.hpp"
+#include "nav/increment_csv.hpp"
+#include "nav/online_navigator.hpp"
+#include "services/kit/endpoints.hpp"
+#include "services/kit/service_run.hpp"
+
+using namespace ridanet;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+struct Options {
+  kit::ServiceOptions service;
+  std::string run_dir = ".";
+  std::string key_file;  // default RUN_DIR/motor.key
+  uint32_t capsule_id = 1;
+  uint32_t motor_id = 1;
+  double lat_deg = nav::kThesisLabLatitude_deg;
+  double lon_deg = nav::kThesisLabLongitude_deg;
+  double height_m = nav::kThesisLabHeight_m;
+  double declination_deg = nav::kThesisDeclination_deg;
+  double alignment_s = 30.0;
+  double rida_after_static_s = 40.0;
+  double rida_duration_s = 60.0;
+  double rida_rate_dps = 281.25;
+  double nav_rate_hz = 10.0;
+  double hold_s = 3.0;  // how long a gap in the sequence is waited for before it is bridged
+  double md_m = 0.0;
+  bool no_rotation = false;
+};
+
+nav::OnlineNavigatorConfig nav_config(const Options& o) {
+  nav::OnlineNavigatorConfig c;
+  c.lat_rad = o.lat_deg * kDeg;
+  c.lon_rad = o.lon_deg * kDeg;
+  c.height_m = o.height_m;
+  c.declination_rad = o.declination_deg * kDeg;
+  c.alignment_s = o.alignment_s;
+  c.request_rotation = !o.no_rotation;
+  c.rida_request_after_static_s = o.rida_after_static_s;
+  c.rida_rate_radps = o.rida_rate_dps * kDeg;
+  c.rida_duration_s = o.rida_duration_s;
+  return c;
+}
+
+NavMode wire_mode(nav::OnlineMode m) {
+  switch (m) {
+    case nav::OnlineMode::kAligning:
+      return NavMode::NAV_ALIGNING;
+    case nav::OnlineMode::kZupt:
+      return NavMode::NAV_ZUPT;
+    case nav::OnlineMode::kRida:
+      return NavMode::NAV_RIDA;
+    case nav::OnlineMode::kOutage:
+      return NavMode::NAV_OUTAGE;
+    case nav::OnlineMode::kNavigating:
+      return NavMode::NAV_NAVIGATING;
+  }
+  return NavMode::NAV_IDLE;
+}
+
+NavState to_wire(const nav::OnlineNavigator& n, uint32_t capsule_id) {
+  const auto out = n.output();
+  NavState s;
+  s.capsule_id = capsule_id;
+  s.time_ns = out.time_ns;
+  s.mode = out.aligned ? wire_mode(out.mode) : NavMode::NAV_ALIGNING;
+  s.roll_rad = out.attitude.roll_rad;
+  s.pitch_rad = out.attitude.pitch_rad;
+  s.azimuth_rad = out.attitude.azimuth_rad;
+  s.sigma_roll_rad = out.attitude_sigma_rad[0];
+  s.sigma_pitch_rad = out.attitude_sigma_rad[1];
+  s.sigma_azimuth_rad = out.attitude_sigma_rad[2];
+  for (int i = 0; i < 3; ++i) {
+    s.vel_ned_mps[i] = out.vel_ned_mps[i];
+    s.sigma_vel_mps[i] = out.vel_sigma_mps[i];
+    s.accel_bias_mps2[i] = out.accel_bias_mps2[i];
+    s.gyro_bias_radps[i] = out.gyro_bias_radps[i];
+  }
+  const auto& cfg = n.config();
+  s.lat_rad = cfg.lat_rad;
+  s.lon_rad = cfg.lon_rad;
+  s.height_m = cfg.height_m;
+  return s;
+}
+
+// Delivered samples in sequence order: a sample is consumed when it is the next sequence (and
+// its encoder count is in, when one was latched), or when a later sample has waited `hold` for
+// the gap before it to fill; a sample older than what was consumed came too late to use.
+class SequenceOrder {
+ public:
+  void imu(const DeliveredImu& d, int64_t mono) {
+    std::lock_guard lk(mu_);
+    if (consumed_any_ && d.sample.sequence_number < next_) {
+      ++late_;
+      return;
+    }
+    pending_.emplace(d.sample.sequence_number, Entry{d.sample, mono});
+  }
+  void encoder(const DeliveredEncoder& e) {
+    std::lock_guard lk(mu_);
+    encoder_[e.sample.sequence_number] = e.sample.angle_rad;
+  }
+  // The next sample to consume, if one is ready at `mono`.
+  std::optional<nav::IncrementRow> next(int64_t mono, int64_t hold_ns) {
+    std::lock_guard lk(mu_);
+    if (pending_.empty()) return std::nullopt;
+    auto it = pending_.begin();
+    const bool in_order = !consumed_any_ || it->first == next_;
+    if (!in_order && mono - it->second.arrived_mono < hold_ns) return std::nullopt;
+    const auto& s = it->second.sample;
+    std::optional<double> enc;
+    if (auto e = encoder_.find(it->first); e != encoder_.end()) enc = e->second;
+    // An encoder count was latched with it: wait for it as for a gap.
+    if (!enc && (s.flags & bha::kImuFlagEncoderLatched) != 0 && mono - it->second.arrived_mono < hold_ns)
+      return std::nullopt;
+    nav::IncrementRow row;
+    row.seq = it->first;
+    row.sample.time_ns = s.sample_time_ns;
+    row.sample.interval_ns = s.interval_ns;
+    for (int i = 0; i < 3; ++i) {
+      row.sample.gyro_radps[i] = s.gyro_radps[i];
+      row.sample.accel_mps2[i] = s.accel_mps2[i];
+      row.sample.mag_ut[i] = s.mag_ut[i];
+    }
+    row.sample.encoder_rad = enc;
+    if (consumed_any_ && it->first != next_) skipped_ += it->first - next_;
+    next_ = it->first + 1;
+    consumed_any_ = true;
+    encoder_.erase(encoder_.begin(), encoder_.upper_bound(it->first));
+    pending_.erase(it);
+    return row;
+  }
+  // The monotonic instant the head of the queue stops waiting (INT64_MAX: nothing waits).
+  int64_t next_deadline(int64_t hold_ns) const {
+    std::lock_guard lk(mu_);
+    if (pending_.empty()) return INT64_MAX;
+    return pending_.begin()->second.arrived_mono + hold_ns;
+  }
+  uint64_t late() const {
+    std::lock_guard lk(mu_);
+    return late_;
+  }
+  uint64_t skipped() const {
+    std::lock_guard lk(mu_);
+    return skipped_;
+  }
+
+ private:
+  struct Entry {
+    ImuSample sample;
+    int64_t arrived_mono;
+  };
+  mutable std::mutex mu_;
+  std::map<uint32_t, Entry> pending_;
+  std::map<uint32_t, double> encoder_;
+  uint32_t next_ = 0;
+  bool consumed_any_ = false;
+  uint64_t late_ = 0, skipped_ = 0;
+};
+
+int run(const Options& o, kit::ServiceRun& svc) {
+  const std::filesystem::path dir(o.run_dir);
+  const auto key_path = o.key_file.empty() ? (dir / "motor.key").string() : o.key_file;
+  const auto key = bha::load_command_key_file(key_path);
+  auto& p = svc.participant();
+  SequenceOrder order;
+  bus::Reader<DeliveredImu>::Handlers hi;
+  hi.on_data = [&](const DeliveredImu& d, const bus::SampleInfo&) {
+    if (d.capsule_id != o.capsule_id || d.status != IntegrityStatus::INTEGRITY_OK) return;
+    order.imu(d, kit::monotonic_ns());
+    svc.wake();
+  };
+  auto imu_in = kit::open_reader(p, topics::surface_imu, std::move(hi));
+  bus::Reader<DeliveredEncoder>::Handlers he;
+  he.on_data = [&](const DeliveredEncoder& e, const bus::SampleInfo&) {
+    if (e.motor_id != o.motor_id) return;
+    order.encoder(e);
+    svc.wake();
+  };
+  auto encoder_in = kit::open_reader(p, topics::surface_encoder, std::move(he));
+  auto nav_out = kit::open_writer(p, topics::nav_state);
+  auto survey_out = kit::open_writer(p, topics::survey);
+  auto cmd_out = kit::open_writer(p, topics::surface_motor_cmd);
+
+  nav::OnlineNavigator navigator(nav_config(o));
+  navigator.set_measured_depth_m(o.md_m);
+  std::ofstream csv(dir / "navigator-input.csv");
+  nav::write_increment_csv_header(csv);
+
+  const auto clock = svc.wait_for_start();
+  if (!clock) return 0;
+  const auto hold_ns = static_cast<int64_t>(o.hold_s * 1e9 / clock->scale());
+  // 10 Hz of real time whatever the time scale: the deadline QoS is in real time too.
+  const auto nav_period = static_cast<int64_t>(1e9 / o.nav_rate_hz);
+  int64_t next_nav_mono = 0;
+  uint32_t command_id = 0;
+  uint64_t nav_published = 0, commands = 0;
+  uint32_t survey_index = 0;
+  auto publish_survey = [&](const nav::OnlineSurvey& sv) {
+    SurveyStation st;
+    st.well_id = o.capsule_id;
+    st.station_index = survey_index++;
+    st.md_m = sv.md_m;
+    st.inc_rad = sv.inclination_rad;
+    st.azi_rad = sv.azimuth_rad;
+    st.sigma_inc_rad = sv.inclination_sigma_rad;
+    st.sigma_azi_rad = sv.azimuth_sigma_rad;
+    survey_out.write(st);
+    fmt::print(stderr, "navigator: survey {} at md {:.1f} m: inc {:.3f} ± {:.3f}°, azi {:.3f} ± {:.3f}°\n",
+               st.station_index, st.md_m, st.inc_rad / kDeg, st.sigma_inc_rad / kDeg,
+               st.azi_rad / kDeg, st.sigma_azi_rad / kDeg);
+  };
+  while (!svc.stopping()) {
+    const int64_t mono = kit::monotonic_ns();
+    while (auto row = order.next(mono, hold_ns)) {
+      nav::write_increment_csv_row(csv, row->seq, row->sample);
+      const auto step = navigator.push(row->sample);
+      if (step.survey) publish_survey(*step.survey);
+      if (step.rotation) {
+        MotorCommand c;
+        c.motor_id = o.motor_id;
+        // Strictly increasing within the run, also across a navigator restart.
+        command_id = std::max<uint32_t>(command_id + 1,
+                                        static_cast<uint32_t>(std::max<int64_t>(1, clock->now() / 10'000'000)));
+        c.command_id = command_id;
+        c.mode = MotorMode::MOTOR_CONSTANT_RATE;
+        c.rate_radps = step.rotation->rate_radps;
+        c.duration_s = step.rotation->duration_s;
+        c.issued_time_ns = static_cast<uint64_t>(std::max<int64_t>(0, clock->now()));
+        bha::sign_command(key, c);
+        cmd_out.write(c);
+        ++commands;
+        fmt::print(stderr, "navigator: stop {} static for {:.0f} s: R-IDA command {} ({:.2f} °/s for {:.0f} s)\n",
+                   step.rotation->stop_index, o.rida_after_static_s, c.command_id,
+                   c.rate_radps / kDeg, c.duration_s);
+      }
+    }
+    const int64_t now_mono = kit::monotonic_ns();
+    if (now_mono >= next_nav_mono) {
+      if (navigator.counters().samples > 0) {
+        nav_out.write(to_wire(navigator, o.capsule_id));
+        ++nav_published;
+      }
+      next_nav_mono = now_mono + nav_period;
+    }
+    const int64_t wake = std::min(next_nav_mono, order.next_deadline(hold_ns));
+    svc.sleep_until(wake);
+  }
+  if (auto sv = navigator.finish()) publish_survey(*sv);
+  csv.flush();
+  const auto out = navigator.output();
+  const auto& c = navigator.counters();
+  nlohmann::json j = {
+      {"samples", c.samples},
+      {"refused", c.refused},
+      {"gaps", c.gaps},
+      {"missing_samples", c.missing_samples},
+      {"late_unused", order.late()},
+      {"skipped", order.skipped()},
+      {"stops", c.stops},
+      {"rotations_requested", c.rotations_requested},
+      {"commands_sent", commands},
+      {"surveys", c.surveys},
+      {"nav_state_published", nav_published},
+      {"aligned", out.aligned},
+      {"final_time_ns", out.time_ns},
+      {"final_mode", std::string(nav::to_string(out.mode))},
+      {"final_roll_deg", out.attitude.roll_rad / kDeg},
+      {"final_pitch_deg", out.attitude.pitch_rad / kDeg},
+      {"final_azimuth_deg", out.attitude.azimuth_rad / kDeg},
+      {"final_azimuth_sigma_deg", out.attitude_sigma_rad[2] / kDeg}};
+  std::ofstream(dir / "navigator.json") << j.dump(2) << "\n";
+  fmt::print(stderr, "navigator: {}\n", j.dump());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ridanet-navigator: the surface navigator (alignment, ESKF with ZUPT / R-IDA, surveys)"};
+  Options o;
+  kit::add_service_options(app, o.service);
+  app.add_option("--run-dir", o.run_dir, "Run folder: navigator-input.csv and navigator.json go here")
+      ->capture_default_str();
+  app.add_option("--key", o.key_file, "Command key file (default: RUN_DIR/motor.key)");
+  app.add_option("--capsule-id", o.capsule_id)->capture_default_str();
+  app.add_option("--motor-id", o.motor_id)->capture_default_str();
+  app.add_option("--lat-deg", o.lat_deg)->capture_default_str();
+  app.add_option("--lon-deg", o.lon_deg)->capture_default_str();
+  app.add_option("--height-m", o.height_m)->capture_default_str();
+  app.add_option("--declination-deg", o.declination_deg, "Magnetic declination, east +")
+      ->capture_default_str();
+  app.add_option("--alignment-s", o.alignment_s, "Static data averaged for the coarse alignment")
+      ->capture_default_str();
+  app.add_option("--rida-after-s", o.rida_after_static_s,
+                 "Command the R-IDA rotation once a stop has been static this long")
+      ->capture_default_str();
+  app.add_option("--rida-duration-s", o.rida_duration_s, "R-IDA rotation length")
+      ->capture_default_str();
+  app.add_option("--rida-rate-dps", o.rida_rate_dps, "R-IDA rotation rate (thesis: 281.25)")
+      ->capture_default_str();
+  app.add_flag("--no-rotation", o.no_rotation, "Never command a rotation (ZUPT only)");
+  app.add_option("--nav-rate-hz", o.nav_rate_hz, "surface/nav_state rate (real time)")
+      ->capture_default_str();
+  app.add_option("--hold-s", o.hold_s, "How long a gap is waited for before it is bridged (model s)")
+      ->capture_default_str();
+  app.add_option("--md-m", o.md_m, "Measured depth of the surveys")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  kit::ServiceRun svc("ridanet-navigator");
+  try {
+    svc.start(o.service);
+    return run(o, svc);
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "ridanet-navigator: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "ridanet-navigator: error: {}\n", e.what());
+    return 1;
+  }
+}

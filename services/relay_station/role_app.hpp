@@ -1,0 +1,33 @@
+// What a station does at its end of the string, apart from the radio: the BHA bridge (topics
+// in, packets up), the surface bridge (packets in, topics out), or the radio-only synthetic
+// load. The host's loop drives it between engine steps; DDS input reaches it on DDS threads,
+// which queue under the app's own lock and ring the host's doorbell.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "relay/station.hpp"
+
+namespace ridanet::station {
+
+class RoleApp {
+ public:
+  virtual ~RoleApp() = default;
+  // The run starts at model time `now_ns` (the engine exists from here on).
+  virtual void start(relay::TimeNs now_ns) = 0;
+  // Hands the engine what is due at `now_ns` (packets ready, commands received).
+  virtual void poll(relay::TimeNs now_ns, relay::Station& engine) = 0;
+  // The earliest model time poll() has work without new input (relay::kNever: none).
+  [[nodiscard]] virtual relay::TimeNs next_due_ns() const = 0;
+  // A payload the engine delivered at this end of the string.
+  virtual void deliver(relay::Direction d, std::span<const uint8_t> payload,
+                       relay::TimeNs arrival_ns) = 0;
+  virtual void on_route_change() {}
+  // The stats cadence (also called while waiting for the start, with now 0, and after the stop).
+  virtual void publish(relay::TimeNs /*now_ns*/) {}
+  // One line or a few for the run folder's log, after the stop.
+  virtual void log_final(relay::TimeNs /*now_ns*/) {}
+};
+
+}  // namespace ridanet::station

@@ -1,0 +1,174 @@
+#include "services/relay_station/station_air.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <string>
+
+#include "services/kit/model_clock.hpp"
+#include "services/topics.hpp"
+
+namespace ridanet::station {
+namespace {
+
+constexpr int64_t kKeepaliveAfterNs =
+    std::chrono::nanoseconds(topics::kStationLease).count() / 3;
+
+}  // namespace
+
+StationAir::StationAir(bus::Participant& p, const relay::StationConfig& cfg, Doorbell& bell)
+    : cfg_(cfg) {
+  writer_ = p.writer<RadioFrame>(
+      topics::kAir, topics::air_qos().in_partitions({topics::air_partition(cfg_.index)}));
+  std::vector<std::string> heard;
+  for (const auto& n : cfg_.neighbours) heard.push_back(topics::air_partition(n.index));
+  if (heard.empty()) return;
+  bus::Reader<RadioFrame>::Handlers hs;
+  hs.on_data = [this, &bell](const RadioFrame& f, const bus::SampleInfo&) {
+    if (f.airtime_ns == 0) return;  // a keep-alive, not a frame
+    relay::AirFrame a;
+    a.station = static_cast<int>(f.station_id);
+    a.start_ns = static_cast<relay::TimeNs>(f.tx_start_ns);
+    a.airtime_ns = static_cast<relay::TimeNs>(f.airtime_ns);
+    a.tx_power_dbm = f.tx_power_dbm;
+    a.channel = f.channel;
+    a.psdu = f.psdu;
+    {
+      std::lock_guard lk(mu_);
+      heard_.push_back(std::move(a));
+    }
+    bell.ring();
+  };
+  auto note = [this, &bell](const bus::EndpointHandle& w, int32_t match, int32_t alive) {
+    {
+      std::lock_guard lk(mu_);
+      events_.push_back({w, match, alive});
+    }
+    bell.ring();
+  };
+  hs.on_match = [note](const bus::MatchStatus& s) {
+    note(s.last_handle, s.current_count_change, 0);
+  };
+  hs.on_liveliness = [note](const bus::LivelinessStatus& s) {
+    note(s.last_publication_handle, 0, s.alive_count_change);
+  };
+  // Handlers in place before the reader exists: local writers match while it is created.
+  ear_ = std::make_unique<bus::Reader<RadioFrame>>(p.reader<RadioFrame>(
+      topics::kAir, topics::air_qos().in_partitions(heard), std::move(hs)));
+}
+
+void StationAir::transmit(const relay::AirFrame& f) {
+  last_write_mono_ns_ = kit::monotonic_ns();
+  RadioFrame r;
+  r.station_id = static_cast<uint32_t>(cfg_.index);
+  r.frame_counter = frame_counter_++;
+  r.tx_start_ns = static_cast<uint64_t>(f.start_ns);
+  r.airtime_ns = static_cast<uint64_t>(f.airtime_ns);
+  r.tx_power_dbm = static_cast<float>(f.tx_power_dbm);
+  r.channel = static_cast<uint8_t>(f.channel);
+  r.psdu = f.psdu;
+  writer_.write(r);
+}
+
+// An empty frame (airtime 0: never a radio frame) asserts the writer's liveliness. Writing is
+// also what brings a writer declared not alive back with both vendors (with automatic
+// liveliness a Cyclone 0.10 reader did not: measured, not within 12 s after SIGCONT of a
+// stopped idle writer, while a Fast reader recovered in 1 ms).
+void StationAir::keepalive_if_due(int64_t mono_ns) {
+  if (mono_ns - last_write_mono_ns_ < kKeepaliveAfterNs) return;
+  RadioFrame r;
+  r.station_id = static_cast<uint32_t>(cfg_.index);
+  r.frame_counter = frame_counter_;
+  writer_.write(r);
+  last_write_mono_ns_ = mono_ns;
+}
+
+int64_t StationAir::next_keepalive_mono_ns() const {
+  return last_write_mono_ns_ + kKeepaliveAfterNs;
+}
+
+std::vector<relay::AirFrame> StationAir::take_heard() {
+  std::vector<relay::AirFrame> out;
+  std::lock_guard lk(mu_);
+  out.swap(heard_);
+  return out;
+}
+
+// The station whose air.K partition writer `w` writes in (-1: not known yet, -2: not a
+// neighbour of ours, which the reader's partitions rule out).
+int StationAir::station_of(const bus::EndpointHandle& w) {
+  const auto parts = ear_->publication_partitions(w);
+  if (!parts) return -1;
+  const std::string prefix = topics::air_partition(0).substr(0, 4);  // "air."
+  for (const auto& name : *parts) {
+    if (name.rfind(prefix, 0) != 0) continue;
+    int k = -1;
+    try {
+      k = std::stoi(name.substr(prefix.size()));
+    } catch (const std::exception&) {
+      continue;
+    }
+    for (const auto& n : cfg_.neighbours)
+      if (n.index == k) return k;
+  }
+  return -2;
+}
+
+// A neighbour is heard while one of its writers matches, alive while one is alive (a restarted
+// station has a new writer; the old one is not alive until its participant's lease ends).
+std::vector<std::pair<int, bool>> StationAir::take_liveliness_changes() {
+  std::vector<std::pair<int, bool>> changes;
+  if (!ear_) return changes;
+  std::vector<WriterEvent> events;
+  {
+    std::lock_guard lk(mu_);
+    events.swap(events_);
+  }
+  bool changed = !events.empty();
+  for (const auto& e : events) {
+    auto& w = writers_[e.writer];
+    if (e.match_change > 0) w.matched = true;
+    if (e.match_change < 0) w.matched = false;
+    if (e.alive_change > 0) w.alive = true;
+    if (e.alive_change < 0) w.alive = false;
+  }
+  if (!changed && unresolved_ == 0) return changes;
+  for (auto& [handle, w] : writers_) {
+    if (w.station != -1) continue;
+    w.station = station_of(handle);
+    changed = changed || w.station != -1;
+  }
+  if (!changed) return changes;
+  std::map<int, std::pair<bool, bool>> state;  // neighbour -> (matched, alive)
+  for (auto it = writers_.begin(); it != writers_.end();) {
+    const auto& w = it->second;
+    if (w.station >= 0) {
+      auto& st = state[w.station];
+      st.first = st.first || w.matched;
+      st.second = st.second || w.alive;
+    }
+    // Gone for good: unmatched and not alive.
+    it = (!w.matched && !w.alive) ? writers_.erase(it) : std::next(it);
+  }
+  unresolved_ = 0;
+  for (const auto& [handle, w] : writers_) unresolved_ += w.station == -1 ? 1 : 0;
+  neighbours_heard_ = 0;
+  for (const auto& n : cfg_.neighbours) {
+    const auto it = state.find(n.index);
+    const bool matched = it != state.end() && it->second.first;
+    const bool alive = it != state.end() && it->second.second;
+    neighbours_heard_ += matched ? 1 : 0;
+    const auto rep = alive_reported_.find(n.index);
+    if ((rep == alive_reported_.end() && alive) ||
+        (rep != alive_reported_.end() && rep->second != alive)) {
+      if (rep != alive_reported_.end())
+        fmt::print(stderr, "station {}: neighbour {} {} (DDS liveliness)\n", cfg_.index, n.index,
+                   alive ? "alive again" : "not alive");
+      alive_reported_[n.index] = alive;
+      changes.emplace_back(n.index, alive);
+    }
+  }
+  return changes;
+}
+
+}  // namespace ridanet::station

@@ -1,0 +1,73 @@
+// One station's share of the DDS air: it writes its transmissions in partition air.K and hears
+// its neighbours with one reader over their partitions air.J. Which neighbour a match or
+// liveliness event is about comes from the writer's partition (resolved on the loop thread:
+// the vendor's partition lookup must not run on its own listener thread). Air liveliness is
+// manual by topic (services/topics.hpp): a station that has written nothing for a third of the
+// lease writes an empty keep-alive frame, which receivers drop before the engine.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <utility>
+#include <vector>
+
+#include "relay/station.hpp"
+#include "relay/station_config.hpp"
+#include "ridanet/types.hpp"
+#include "services/bus/participant.hpp"
+#include "services/relay_station/doorbell.hpp"
+
+namespace ridanet::station {
+
+class StationAir {
+ public:
+  StationAir(bus::Participant& p, const relay::StationConfig& cfg, Doorbell& bell);
+
+  // A frame the engine transmits.
+  void transmit(const relay::AirFrame& f);
+  // A keep-alive when the station has been silent on air for a third of its lease.
+  void keepalive_if_due(int64_t mono_ns);
+  [[nodiscard]] int64_t next_keepalive_mono_ns() const;
+
+  // Loop thread. Frames heard since the last call.
+  std::vector<relay::AirFrame> take_heard();
+  // Loop thread. Folds the match / liveliness events queued by DDS threads into neighbour
+  // state; returns the neighbours whose liveliness changed (nothing until a neighbour was
+  // first alive, then every change), for the engine.
+  std::vector<std::pair<int, bool>> take_liveliness_changes();
+  [[nodiscard]] uint32_t neighbours_heard() const { return neighbours_heard_; }
+
+ private:
+  struct WriterEvent {
+    bus::EndpointHandle writer;
+    int32_t match_change = 0;  // +1 matched, -1 unmatched
+    int32_t alive_change = 0;  // +1 became alive, -1 no longer alive
+  };
+  // station < 0: not resolved yet (the vendor may learn the writer's partition after the first
+  // event about it).
+  struct WriterSeen {
+    int station = -1;
+    bool matched = false;
+    bool alive = false;
+  };
+  int station_of(const bus::EndpointHandle& w);
+
+  relay::StationConfig cfg_;
+  bus::Writer<RadioFrame> writer_;
+  std::unique_ptr<bus::Reader<RadioFrame>> ear_;  // none for a station with no neighbours
+  uint32_t frame_counter_ = 0;
+  int64_t last_write_mono_ns_ = 0;
+
+  std::mutex mu_;  // guards the two inboxes, filled by DDS threads
+  std::vector<relay::AirFrame> heard_;
+  std::vector<WriterEvent> events_;
+
+  std::map<bus::EndpointHandle, WriterSeen> writers_;  // loop thread only
+  std::map<int, bool> alive_reported_;
+  uint32_t neighbours_heard_ = 0;
+  std::size_t unresolved_ = 0;
+};
+
+}  // namespace ridanet::station

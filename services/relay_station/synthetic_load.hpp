@@ -1,0 +1,53 @@
+// Radio-only load (--source synthetic): the BHA sends the deterministic synthetic stream of
+// relay/synthetic_source.hpp; the surface accounts for it against a replica of that stream,
+// so a CRC-valid packet whose bytes differ from what was sent is counted as undetected
+// corruption. It measures the radio chain; it is not an IMU (the capsule process is).
+#pragma once
+
+#include <memory>
+
+#include "relay/station_config.hpp"
+#include "relay/stream_accounting.hpp"
+#include "relay/synthetic_source.hpp"
+#include "services/bus/participant.hpp"
+#include "services/relay_station/role_app.hpp"
+
+namespace ridanet::station {
+
+class SyntheticLoadBha final : public RoleApp {
+ public:
+  explicit SyntheticLoadBha(relay::SyntheticStreamParams params) : params_(params) {}
+  void start(relay::TimeNs now_ns) override;
+  void poll(relay::TimeNs now_ns, relay::Station& engine) override;
+  [[nodiscard]] relay::TimeNs next_due_ns() const override;
+  void deliver(relay::Direction, std::span<const uint8_t>, relay::TimeNs) override {}
+
+ private:
+  relay::SyntheticStreamParams params_;
+  std::unique_ptr<relay::SyntheticSource> source_;
+};
+
+class SyntheticLoadSurface final : public RoleApp {
+ public:
+  // Loss timeout: model seconds before an undelivered sequence counts missing.
+  SyntheticLoadSurface(bus::Participant& p, relay::SyntheticStreamParams params,
+                       double loss_timeout_s);
+  void start(relay::TimeNs now_ns) override;
+  void poll(relay::TimeNs now_ns, relay::Station& engine) override;
+  [[nodiscard]] relay::TimeNs next_due_ns() const override;
+  void deliver(relay::Direction d, std::span<const uint8_t> payload,
+               relay::TimeNs arrival_ns) override;
+  void on_route_change() override { ++route_changes_; }
+  void publish(relay::TimeNs now_ns) override;
+  void log_final(relay::TimeNs now_ns) override;
+
+ private:
+  relay::SyntheticStreamParams params_;
+  double loss_timeout_s_;
+  std::unique_ptr<relay::SyntheticSource> replica_;
+  std::unique_ptr<relay::StreamAccounting> accounting_;
+  bus::Writer<ridanet::StreamStats> stats_;
+  uint64_t route_changes_ = 0;
+};
+
+}  // namespace ridanet::station

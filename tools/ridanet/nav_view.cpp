@@ -1,0 +1,76 @@
+#include "tools/ridanet/nav_view.hpp"
+
+#include <fmt/format.h>
+
+namespace ridanet::cli {
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+}
+
+std::string nav_mode_name(NavMode m) {
+  switch (m) {
+    case NavMode::NAV_IDLE:
+      return "IDLE";
+    case NavMode::NAV_ALIGNING:
+      return "ALIGNING";
+    case NavMode::NAV_NAVIGATING:
+      return "NAVIGATING";
+    case NavMode::NAV_ZUPT:
+      return "ZUPT";
+    case NavMode::NAV_RIDA:
+      return "RIDA";
+    case NavMode::NAV_OUTAGE:
+      return "OUTAGE";
+  }
+  return "?";
+}
+
+std::string motor_verdict_name(MotorVerdict v) {
+  switch (v) {
+    case MotorVerdict::VERDICT_NONE:
+      return "none";
+    case MotorVerdict::VERDICT_ACCEPTED:
+      return "accepted";
+    case MotorVerdict::VERDICT_REJECTED_AUTH:
+      return "rejected (authentication)";
+    case MotorVerdict::VERDICT_REJECTED_REPLAY:
+      return "rejected (replay)";
+    case MotorVerdict::VERDICT_REJECTED_RANGE:
+      return "rejected (range)";
+  }
+  return "?";
+}
+
+std::string render_nav_line(const std::optional<NavState>& nav) {
+  if (!nav) return "nav      waiting for surface/nav_state";
+  const auto& n = *nav;
+  return fmt::format(
+      "nav      {:<10} roll {:7.3f} ± {:5.3f}°  pitch {:7.3f} ± {:5.3f}°  azimuth {:7.2f} ± "
+      "{:5.2f}°  t {:.1f} s",
+      nav_mode_name(n.mode), n.roll_rad / kDeg, n.sigma_roll_rad / kDeg, n.pitch_rad / kDeg,
+      n.sigma_pitch_rad / kDeg, n.azimuth_rad / kDeg, n.sigma_azimuth_rad / kDeg,
+      static_cast<double>(n.time_ns) * 1e-9);
+}
+
+std::string render_survey_line(const std::vector<SurveyStation>& surveys) {
+  if (surveys.empty()) return {};
+  const auto& s = surveys.back();
+  return fmt::format("survey   #{} md {:.1f} m  inc {:.3f} ± {:.3f}°  azi {:.2f} ± {:.2f}°  ({} so far)",
+                     s.station_index, s.md_m, s.inc_rad / kDeg, s.sigma_inc_rad / kDeg,
+                     s.azi_rad / kDeg, s.sigma_azi_rad / kDeg, surveys.size());
+}
+
+std::string render_motor_line(const std::optional<MotorStatus>& m) {
+  if (!m) return "motor    no status yet";
+  const char* mode = m->mode == MotorMode::MOTOR_STOP            ? "STOP"
+                     : m->mode == MotorMode::MOTOR_CONSTANT_RATE ? "CONSTANT_RATE"
+                     : m->mode == MotorMode::MOTOR_RECIPROCATING ? "RECIPROCATING"
+                                                                 : "STEP";
+  return fmt::format(
+      "motor    {:<13} {:7.2f}°/s  last command {} {}  (accepted {}, rejected auth {} replay {} "
+      "range {})",
+      mode, m->rate_radps / kDeg, m->last_command_id, motor_verdict_name(m->last_verdict),
+      m->accepted, m->rejected_auth, m->rejected_replay, m->rejected_range);
+}
+
+}  // namespace ridanet::cli

@@ -1,0 +1,47 @@
+// Which processes a drill string is: the relay processes (one per station, or several stations
+// per process for long strings) and, with the capsule source, the BHA and surface services
+// (ridanet-motor, ridanet-capsule, ridanet-navigator). Pure: argument vectors from the options,
+// so the launch plan is testable and written to processes.json as it is.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "relay/scenario.hpp"
+#include "tools/ridanet/process_group.hpp"
+
+namespace ridanet::cli {
+
+struct LaunchOptions {
+  std::string bin_dir;   // where ridanet-relay and the services are
+  std::string run_dir;
+  std::string scenario_file;
+  std::string dds = "cyclonedds";  // cyclonedds | fastdds | mixed
+  std::string source = "capsule";  // capsule | synthetic | none
+  int32_t domain = 0;
+  uint32_t run_id = 1;
+  int stations_per_process = 1;
+  std::string participant = "station";
+  uint64_t seed = 1;
+  std::size_t queue = 32;
+  bool fixed_routes = false;
+  double time_scale = 1.0;
+  double guard_ms = 0.0;
+  double ack_slack_ms = -1.0;
+  // Capsule source.
+  std::string imu = "memsense";
+  double sample_rate_hz = 5.0;
+  std::string encoding = "adis16488a-32";
+  double alignment_s = 30.0;
+  double rida_after_s = 40.0;
+  double rida_duration_s = 60.0;
+  bool no_rotation = false;
+  std::string key_file;
+};
+
+// The vendor of the process with this index: alternating for mixed.
+std::string vendor_of(const std::string& dds, std::size_t process_index);
+// Relays first (station order), then motor, capsule, navigator.
+std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario& s);
+
+}  // namespace ridanet::cli
