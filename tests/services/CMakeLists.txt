@@ -1,18 +1,27 @@
 # Service-level tests: whole strings launched with `ridanet up`, each gtest case inside its own
 # private network namespace (tests/bus/netns_exec.sh). They run in real time, so they run alone
 # (RUN_SERIAL): a starved station answers late and the model counts it as a lost ACK.
-foreach(name drill_string goodput_against_hops)
+foreach(name drill_string goodput_against_hops whole_system)
   set(t services_test_${name})
   add_executable(${t} test_${name}.cpp)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR})
   target_compile_definitions(${t} PRIVATE RIDANET_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                           RIDANET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(${t} PRIVATE ridanet_bus nlohmann_json::nlohmann_json GTest::gtest
+  target_link_libraries(${t} PRIVATE ridanet_bus ridanet_kit nlohmann_json::nlohmann_json GTest::gtest
                                      GTest::gtest_main ridanet_warnings)
   set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests
                                         CROSSCOMPILING_EMULATOR
                                         ${CMAKE_SOURCE_DIR}/tests/bus/netns_exec.sh)
-  add_dependencies(${t} ridanet ridanet-relay)
+  add_dependencies(${t} ridanet ridanet-relay ridanet-capsule ridanet-motor ridanet-navigator)
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "services;dds" TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
+
+# The radio's control packets: DDS-free, but compiled into the relay host.
+add_executable(services_test_control_packets test_control_packets.cpp)
+target_include_directories(services_test_control_packets PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(services_test_control_packets PRIVATE ridanet_station_host GTest::gtest
+                      GTest::gtest_main ridanet_warnings)
+set_target_properties(services_test_control_packets PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                               ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(services_test_control_packets PROPERTIES LABELS "services")

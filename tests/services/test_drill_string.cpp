@@ -142,7 +142,8 @@ TEST(DrillString, MeasuredPerAgreesWithTheLinkBudgetWithinThreeSigma) {
   ASSERT_LT(per_data, 0.3);
 
   const auto summary = (dir / "summary.json").string();
-  ChildProcess up({kRidanet, "up", "--scenario", weak, "--duration", "20", "--summary", summary,
+  ChildProcess up({kRidanet, "up", "--scenario", weak, "--source", "synthetic", "--duration", "20",
+                   "--summary", summary,
                    "--run-dir", (dir / "run").string(), "--quiet"},
                   (dir / "up.log").string());
   ASSERT_TRUE(up.wait_exit(120s));
@@ -205,7 +206,7 @@ TEST_P(KillMiddle, ReportedRoutedAroundAndRejoinsWithoutDuplicates) {
   auto observer = bus::Participant::create(bus::Vendor::cyclonedds, 0);
   StationWatch watch(*observer);
   ChildProcess up({kRidanet, "up", "--stations", "5", "--spacing-m", "27.42", "--pipe-id-mm",
-                   "108.6", "--rate-hz", "5", "--dds", GetParam(), "--duration", "40", "--summary",
+                   "108.6", "--source", "synthetic", "--rate-hz", "5", "--dds", GetParam(), "--duration", "40", "--summary",
                    summary, "--run-dir", run.string(), "--quiet"},
                   (dir / "up.log").string());
   // Running: station 1 forwards to station 2.

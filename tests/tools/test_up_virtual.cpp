@@ -20,7 +20,7 @@ nlohmann::json run_virtual(const std::string& name, const std::string& extra) {
   fs::remove_all(dir);
   const auto summary = (dir / "s.json").string();
   const auto r = run_ridanet(
-      "up --air virtual --quiet --stations 5 --spacing-m 27.42 "
+      "up --air virtual --quiet --source synthetic --stations 5 --spacing-m 27.42 "
       "--pipe-id-mm 108.6 --rate-hz 5 --duration 30 --run-dir " +
       (dir / "run").string() + " --summary " + summary + " " + extra);
   EXPECT_EQ(r.exit_code, 0) << r.err;
