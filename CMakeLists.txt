@@ -51,6 +51,7 @@ set(RIDANET_SHARED_DIR ${RIDANET_SHARED_DIR} CACHE PATH "Folder holding data/ an
 add_subdirectory(idl)
 add_subdirectory(relay)
 add_subdirectory(nav)
+add_subdirectory(bha)
 add_subdirectory(services)
 add_subdirectory(tools)
 
