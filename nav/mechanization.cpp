@@ -41,8 +41,10 @@ void Mechanizer::update(const Eigen::Vector3d& dtheta, const Eigen::Vector3d& dv
   // builds a spurious 0.01 m/s per minute.
   Eigen::Vector3d dtheta_c = dtheta;
   const Eigen::Vector3d dxv = dtheta.cross(dvel);
-  Eigen::Vector3d dvel_c = dvel + 0.5 * dxv + dtheta.cross(dxv) / 6.0;
-  if (have_previous_) {
+  Eigen::Vector3d dvel_c = options_.compensated_increments
+                               ? Eigen::Vector3d(dvel)
+                               : Eigen::Vector3d(dvel + 0.5 * dxv + dtheta.cross(dxv) / 6.0);
+  if (have_previous_ && !options_.compensated_increments) {
     dtheta_c += prev_dtheta_.cross(dtheta) / 12.0;
     dvel_c += (prev_dtheta_.cross(dvel) + prev_dvel_.cross(dtheta)) / 12.0;
   }

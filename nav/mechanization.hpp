@@ -32,6 +32,12 @@ struct MechanizationOptions {
   // Also force the vertical velocity to zero: a pure horizontal-channel mechanization, as in
   // the textbook Schuler analysis. Not for use under a filter that estimates vertical errors.
   bool zero_vertical_velocity = false;
+  // The inputs are already compensated whole-interval increments (nav/increment_integrator.hpp):
+  // dtheta the exact rotation vector of the interval, dvel the velocity increment resolved in the
+  // body frame at the interval's start. Then q_nb(k) = q(-zeta) q_nb(k-1) q(dtheta) and
+  // dv^n = C_nb(k-1) dvel with no coning, sculling or rotation compensation added (they are in
+  // the increments; adding them again would be wrong by dtheta x dvel / 2 at every interval).
+  bool compensated_increments = false;
 };
 
 // Earth rate in NED at latitude: [W cos L, 0, -W sin L].

@@ -75,11 +75,9 @@ RidaTable::RidaTable(const RidaTableConfig& config, std::vector<ProfileSegment> 
   if (!(config.max_accel_radps2 >= 0.0)) {
     throw std::invalid_argument("rida_table: RidaTableConfig.max_accel_radps2 must be >= 0");
   }
-  axis_b_ = config.rotation_axis_b.normalized();
-  dcm_nb0_ = dcm_nb_from_roll_pitch_azimuth(config.roll_rad, config.pitch_rad, config.azimuth_rad);
-  w_ie_n_ = earth::kRotationRate_radps *
-            Eigen::Vector3d(std::cos(config.latitude_rad), 0.0, -std::sin(config.latitude_rad));
-  gravity_mps2_ = earth::normal_gravity_mps2(config.latitude_rad, config.height_m);
+  frame_ = make_spin_frame(
+      dcm_nb_from_roll_pitch_azimuth(config.roll_rad, config.pitch_rad, config.azimuth_rad),
+      config.rotation_axis_b, config.latitude_rad, config.height_m, config.lever_arm_b_m);
 
   const double a = config.max_accel_radps2;
   double t = 0.0;
@@ -179,26 +177,46 @@ std::int64_t RidaTable::microstep_count(double time_s) const {
   return std::llround(kinematics(time_s).angle / microstep_rad_);
 }
 
-TableTruth RidaTable::truth(double time_s) const {
-  const Kinematics k = kinematics(time_s);
+SpinFrame make_spin_frame(const Eigen::Matrix3d& dcm_nb0, const Eigen::Vector3d& axis_b,
+                          double latitude_rad, double height_m,
+                          const Eigen::Vector3d& lever_arm_b_m) {
+  SpinFrame f;
+  f.dcm_nb0 = dcm_nb0;
+  f.axis_b = axis_b.normalized();
+  f.earth_rate_n = earth::kRotationRate_radps *
+                   Eigen::Vector3d(std::cos(latitude_rad), 0.0, -std::sin(latitude_rad));
+  f.gravity_mps2 = earth::normal_gravity_mps2(latitude_rad, height_m);
+  f.lever_arm_b_m = lever_arm_b_m;
+  return f;
+}
+
+TableTruth spin_truth(const SpinFrame& f, double time_s, double angle_rad, double rate_radps,
+                      double accel_radps2) {
   TableTruth out;
   out.time_s = time_s;
-  out.angle_rad = k.angle;
-  out.rate_radps = k.rate;
-  out.accel_radps2 = k.accel;
-  out.microstep_count = std::llround(k.angle / microstep_rad_);
-  out.dcm_nb = dcm_nb0_ * Eigen::AngleAxisd(k.angle, axis_b_).toRotationMatrix();
+  out.angle_rad = angle_rad;
+  out.rate_radps = rate_radps;
+  out.accel_radps2 = accel_radps2;
+  out.dcm_nb = f.dcm_nb0 * Eigen::AngleAxisd(angle_rad, f.axis_b).toRotationMatrix();
   out.q_nb = Eigen::Quaterniond(out.dcm_nb).normalized();
   const Eigen::Matrix3d c_bn = out.dcm_nb.transpose();
-  const Eigen::Vector3d w_ie_b = c_bn * w_ie_n_;
-  const Eigen::Vector3d w_nb_b = k.rate * axis_b_;
+  const Eigen::Vector3d w_ie_b = c_bn * f.earth_rate_n;
+  const Eigen::Vector3d w_nb_b = rate_radps * f.axis_b;
   out.gyro_radps = w_ie_b + w_nb_b;
-  out.accel_mps2 = c_bn * Eigen::Vector3d(0.0, 0.0, -gravity_mps2_);
-  const Eigen::Vector3d& r = config_.lever_arm_b_m;
+  out.accel_mps2 = c_bn * Eigen::Vector3d(0.0, 0.0, -f.gravity_mps2);
+  const Eigen::Vector3d& r = f.lever_arm_b_m;
   if (r.squaredNorm() > 0.0) {
     const Eigen::Vector3d v_b = w_nb_b.cross(r);  // velocity of the sensor relative to n
-    out.accel_mps2 += (k.accel * axis_b_).cross(r) + w_nb_b.cross(v_b) + 2.0 * w_ie_b.cross(v_b);
+    out.accel_mps2 +=
+        (accel_radps2 * f.axis_b).cross(r) + w_nb_b.cross(v_b) + 2.0 * w_ie_b.cross(v_b);
   }
+  return out;
+}
+
+TableTruth RidaTable::truth(double time_s) const {
+  const Kinematics k = kinematics(time_s);
+  TableTruth out = spin_truth(frame_, time_s, k.angle, k.rate, k.accel);
+  out.microstep_count = std::llround(k.angle / microstep_rad_);
   return out;
 }
 

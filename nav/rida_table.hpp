@@ -85,6 +85,27 @@ struct TableTruth {
   Eigen::Vector3d accel_mps2 = Eigen::Vector3d::Zero();  // f_ib^b, what a perfect accel reads
 };
 
+// The fixed geometry of a capsule at rest on the Earth turned about one body axis: base attitude
+// C_nb0, unit spin axis a (body), Earth rate w_ie^n and normal gravity at the location, lever arm.
+// Shared by the R-IDA table (profile-driven theta) and nav/capsule_sensor (caller-driven theta).
+struct SpinFrame {
+  Eigen::Matrix3d dcm_nb0 = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d axis_b = Eigen::Vector3d::UnitZ();  // unit
+  Eigen::Vector3d earth_rate_n = Eigen::Vector3d::Zero();
+  double gravity_mps2 = 0.0;
+  Eigen::Vector3d lever_arm_b_m = Eigen::Vector3d::Zero();
+};
+
+// Earth rate and normal gravity at latitude / height (nav/earth.hpp), around the given attitude.
+SpinFrame make_spin_frame(const Eigen::Matrix3d& dcm_nb0, const Eigen::Vector3d& axis_b,
+                          double latitude_rad, double height_m,
+                          const Eigen::Vector3d& lever_arm_b_m = Eigen::Vector3d::Zero());
+
+// The truth at one instant from the spin angle theta, rate theta' and acceleration theta''
+// (the formulas at the top of this file). microstep_count is left 0: it belongs to the table.
+TableTruth spin_truth(const SpinFrame& frame, double time_s, double angle_rad, double rate_radps,
+                      double accel_radps2);
+
 class RidaTable {
  public:
   // Throws std::invalid_argument naming the segment index/field for negative durations, a run
@@ -100,10 +121,11 @@ class RidaTable {
   double duration_s() const { return segments_.empty() ? 0.0 : segments_.back().end_s; }
   double microstep_rad() const { return microstep_rad_; }
   const RidaTableConfig& config() const { return config_; }
-  const Eigen::Matrix3d& base_dcm_nb() const { return dcm_nb0_; }
+  const Eigen::Matrix3d& base_dcm_nb() const { return frame_.dcm_nb0; }
   // Earth rate and gravity in n at the table's location.
-  const Eigen::Vector3d& earth_rate_n() const { return w_ie_n_; }
-  double gravity_mps2() const { return gravity_mps2_; }
+  const Eigen::Vector3d& earth_rate_n() const { return frame_.earth_rate_n; }
+  double gravity_mps2() const { return frame_.gravity_mps2; }
+  const SpinFrame& spin_frame() const { return frame_; }
 
  private:
   // A trapezoid: ramp at accel for t_ramp, cruise at rate, ramp down (rate may be 0: hold).
@@ -123,10 +145,7 @@ class RidaTable {
   RidaTableConfig config_;
   double microstep_rad_ = 0.0;
   std::vector<Segment> segments_;
-  Eigen::Matrix3d dcm_nb0_;
-  Eigen::Vector3d axis_b_;
-  Eigen::Vector3d w_ie_n_;
-  double gravity_mps2_ = 0.0;
+  SpinFrame frame_;
 };
 
 // C_nb = Rz(azimuth) Ry(pitch) Rx(roll) (Titterton & Weston 2nd ed. §3.6.3.3, NED).
