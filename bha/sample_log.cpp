@@ -168,8 +168,12 @@ std::uint64_t SampleLogWriter::append(const RawImuSample& s) {
                      encode_payload(s));
 }
 
-SampleLogReader::SampleLogReader(const std::string& path)
-    : reader_(path), index_(RecordIndex::build(reader_, sample_record_sequence)) {}
+SampleLogReader::SampleLogReader(const std::string& path) : reader_(path) {}
+
+const RecordIndex& SampleLogReader::index() const {
+  if (!index_) index_ = RecordIndex::build(reader_, sample_record_sequence);
+  return *index_;
+}
 
 ScanResult SampleLogReader::visit(const SampleVisitor& visitor, SampleLogCounts* counts) const {
   SampleLogCounts local;
@@ -238,17 +242,17 @@ std::vector<T> lookup_range(const RecordLogReader& reader, const RecordIndex& in
 
 std::vector<ImuSample> SampleLogReader::output_samples(std::uint32_t first,
                                                        std::uint32_t last) const {
-  return lookup_range<ImuSample>(reader_, index_, SampleRecordKind::output_sample, first, last,
+  return lookup_range<ImuSample>(reader_, index(), SampleRecordKind::output_sample, first, last,
                                  decode_output_sample);
 }
 std::vector<DeliveredImu> SampleLogReader::delivered_samples(std::uint32_t first,
                                                              std::uint32_t last) const {
-  return lookup_range<DeliveredImu>(reader_, index_, SampleRecordKind::delivered_sample, first,
+  return lookup_range<DeliveredImu>(reader_, index(), SampleRecordKind::delivered_sample, first,
                                     last, decode_delivered_sample);
 }
 std::vector<RawImuSample> SampleLogReader::raw_samples(std::uint32_t first,
                                                        std::uint32_t last) const {
-  return lookup_range<RawImuSample>(reader_, index_, SampleRecordKind::raw_sample, first, last,
+  return lookup_range<RawImuSample>(reader_, index(), SampleRecordKind::raw_sample, first, last,
                                     decode_raw_sample);
 }
 

@@ -129,11 +129,12 @@ class SampleLogReader {
   std::vector<RawImuSample> raw_samples(std::uint32_t first, std::uint32_t last) const;
 
   [[nodiscard]] const RecordLogReader& records() const { return reader_; }
-  [[nodiscard]] const RecordIndex& index() const { return index_; }
+  // Built on first use (a plain visit() does not need it).
+  [[nodiscard]] const RecordIndex& index() const;
 
  private:
   RecordLogReader reader_;
-  RecordIndex index_;
+  mutable std::optional<RecordIndex> index_;
 };
 
 }  // namespace ridanet::bha

@@ -5,8 +5,8 @@ if(NOT RIDANET_WITH_BUS)
 endif()
 add_executable(ridanet ${RIDANET_CLI_SRCS})
 target_include_directories(ridanet PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(ridanet PRIVATE ridanet_relay ridanet_nav ridanet_wire_stats CLI11::CLI11
-                      nlohmann_json::nlohmann_json fmt::fmt ridanet_warnings)
+target_link_libraries(ridanet PRIVATE ridanet_relay ridanet_nav ridanet_bha ridanet_wire_stats
+                      CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt ridanet_warnings)
 if(RIDANET_WITH_BUS)
   target_link_libraries(ridanet PRIVATE ridanet_bus)
   target_compile_definitions(ridanet PRIVATE RIDANET_WITH_BUS=1)

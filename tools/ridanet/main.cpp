@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   ridanet::cli::add_linkbudget_command(app);
   ridanet::cli::add_survey_command(app);
   ridanet::cli::add_nav_command(app);
+  ridanet::cli::add_verify_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
