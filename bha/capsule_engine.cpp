@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kMicroteslaPerGauss = 100.0;  // 1 G = 1e-4 T
 
-int samples_per_output(const CapsuleEngineConfig& c) {
+int output_samples_of(const CapsuleEngineConfig& c) {
   const double ratio = c.sensor.sample_rate_hz / c.output_rate_hz;
   const long n = std::lround(ratio);
   if (!(c.output_rate_hz > 0.0) || n < 1 || std::abs(ratio - static_cast<double>(n)) > 1e-9)
@@ -29,7 +29,7 @@ int samples_per_output(const CapsuleEngineConfig& c) {
 
 CapsuleEngine::CapsuleEngine(const CapsuleEngineConfig& config, uint32_t first_sequence)
     : config_(config),
-      n_(samples_per_output(config)),
+      n_(output_samples_of(config)),
       sensor_(config.sensor),
       integrator_(n_),
       next_sequence_(first_sequence) {}

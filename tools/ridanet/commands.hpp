@@ -20,5 +20,6 @@ void add_measure_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_up_command(CLI::App& app);
 void add_command_command(CLI::App& app);
+void add_verify_command(CLI::App& app);
 
 }  // namespace ridanet::cli
