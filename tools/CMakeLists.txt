@@ -1,7 +1,7 @@
 # The ridanet CLI: one file per sub-command (tools/ridanet/*_command.cpp), wired in main.cpp.
 file(GLOB RIDANET_CLI_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ridanet/*.cpp)
 if(NOT RIDANET_WITH_BUS)
-  list(FILTER RIDANET_CLI_SRCS EXCLUDE REGEX "(doctor|up|measure|sweep)_command.cpp$")
+  list(FILTER RIDANET_CLI_SRCS EXCLUDE REGEX "((doctor|up|measure|sweep|command)_command|run_watch|run_summary).cpp$")
 endif()
 add_executable(ridanet ${RIDANET_CLI_SRCS})
 target_include_directories(ridanet PRIVATE ${CMAKE_SOURCE_DIR})

@@ -132,7 +132,14 @@ int run(const Options& o, kit::ServiceRun& svc) {
   if (const auto& rep = log.open_report(); rep.cut)
     fmt::print(stderr, "ridanet-capsule: {}: cut {} bytes at offset {} ({}; kept {} records)\n",
                log_path, rep.cut->bytes, rep.cut->offset, rep.cut->reason, rep.records_kept);
-  const auto last = log.last_output_sequence();
+  // Resume after the last output sample the card holds (a restart after kill -9).
+  std::optional<uint32_t> last;
+  bha::SampleLogReader(log_path).visit(
+      {[&](const ImuSample& s, uint64_t) {
+         last = std::max(last.value_or(0), s.sequence_number);
+       },
+       {},
+       {}});
   const uint32_t first_sequence = last ? *last + 1 : 0;
   if (last) fmt::print(stderr, "ridanet-capsule: resuming after logged sample {}\n", *last);
   bha::CapsuleEngine engine(engine_config(o, format), first_sequence);

@@ -69,7 +69,7 @@ void add_capsule_blocks(nlohmann::json& j, const RunWatch& watch,
   j["motor"] = motor;
   const auto v = verify_run(dir);
   j["capsule"] = {{"samples_logged", v.capsule_samples},
-                  {"raw_samples_logged", v.capsule_raw_samples},
+                  {"raw_samples_logged", v.raw_samples},
                   {"backfilled", v.backfilled}};
   j["verify"] = verify_json(v);
 }
