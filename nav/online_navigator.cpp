@@ -1,0 +1,449 @@
+#include "nav/online_navigator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "nav/coarse_alignment.hpp"
+#include "nav/earth.hpp"
+#include "nav/zupt_update.hpp"
+
+namespace ridanet::nav {
+
+namespace {
+
+constexpr double kSqrt3 = 1.7320508075688772;
+// Cross-axis rate while spinning, as a fraction of the spin rate: room for about 0.5° of
+// misalignment of the spin axis to body z.
+constexpr double kSpinCrossAxisFraction = 0.01;
+// Largest sub-step of the spin inside one interval when the filter averages C_nb (0.1 rad).
+constexpr double kFilterSubstep_rad = 0.1;
+
+double ns_to_s(std::uint64_t ns) {
+  return static_cast<double>(ns) * 1e-9;
+}
+
+// Integral over [0, 1] of exp(s [a x]) ds: the mean of the body attitude over an interval that
+// turns by a at a constant rate (Rodrigues' formula integrated term by term).
+Eigen::Matrix3d mean_rotation(const Eigen::Vector3d& a) {
+  const double phi = a.norm();
+  const Eigen::Matrix3d k = skew(a);
+  double c1, c2;
+  if (phi < 1e-4) {  // series, exact to double precision there
+    c1 = 0.5 - phi * phi / 24.0;
+    c2 = 1.0 / 6.0 - phi * phi / 120.0;
+  } else {
+    c1 = (1.0 - std::cos(phi)) / (phi * phi);
+    c2 = (phi - std::sin(phi)) / (phi * phi * phi);
+  }
+  return Eigen::Matrix3d::Identity() + c1 * k + c2 * k * k;
+}
+
+}  // namespace
+
+std::string_view to_string(OnlineMode m) {
+  switch (m) {
+    case OnlineMode::kAligning:
+      return "aligning";
+    case OnlineMode::kZupt:
+      return "zupt";
+    case OnlineMode::kRida:
+      return "rida";
+    case OnlineMode::kOutage:
+      return "outage";
+    case OnlineMode::kNavigating:
+      return "navigating";
+  }
+  return "?";
+}
+
+Eigen::Vector3d euler_sigma_rad(const Eigen::Quaterniond& q_nb, const Eigen::Matrix3d& p_att) {
+  const Eigen::Matrix3d c = q_nb.toRotationMatrix();
+  constexpr double h = 1e-6;
+  Eigen::Matrix3d j;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(k) * h;
+    const EulerAngles p = euler_from_dcm(quat_from_rotvec(e).toRotationMatrix() * c);
+    const EulerAngles m = euler_from_dcm(quat_from_rotvec(-e).toRotationMatrix() * c);
+    j(0, k) = wrap_pi(p.roll_rad - m.roll_rad) / (2 * h);
+    j(1, k) = wrap_pi(p.pitch_rad - m.pitch_rad) / (2 * h);
+    j(2, k) = wrap_pi(p.azimuth_rad - m.azimuth_rad) / (2 * h);
+  }
+  return (j * p_att * j.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
+}
+
+Eigen::Vector2d hole_direction_sigma_rad(const Eigen::Quaterniond& q_nb,
+                                         const Eigen::Matrix3d& p_att) {
+  const Eigen::Matrix3d c = q_nb.toRotationMatrix();
+  constexpr double h = 1e-6;
+  Eigen::Matrix<double, 2, 3> j;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(k) * h;
+    const Eigen::Matrix3d p = quat_from_rotvec(e).toRotationMatrix() * c;
+    const Eigen::Matrix3d m = quat_from_rotvec(-e).toRotationMatrix() * c;
+    j(0, k) = (inclination_of_body_z(p) - inclination_of_body_z(m)) / (2 * h);
+    j(1, k) = wrap_pi(azimuth_of_body_z(p) - azimuth_of_body_z(m)) / (2 * h);
+  }
+  return (j * p_att * j.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
+}
+
+OnlineNavigator::OnlineNavigator(OnlineNavigatorConfig config)
+    : config_(std::move(config)),
+      filter_(config_.sigma0, config_.noise),
+      md_m_(std::numeric_limits<double>::quiet_NaN()) {
+  auto require = [](bool ok, const char* field, const char* what) {
+    if (!ok) {
+      throw std::invalid_argument(
+          fmt::format("online_navigator: OnlineNavigatorConfig.{} {}", field, what));
+    }
+  };
+  require(config_.alignment_s > 0.0, "alignment_s", "must be > 0");
+  require(config_.stop_confirm_s > 0.0, "stop_confirm_s", "must be > 0");
+  require(config_.stop_end_samples >= 1, "stop_end_samples", "must be >= 1");
+  require(config_.rida_request_after_static_s >= 0.0, "rida_request_after_static_s",
+          "must be >= 0");
+  require(config_.rida_duration_s > 0.0, "rida_duration_s", "must be > 0");
+  require(std::isfinite(config_.rida_rate_radps) && config_.rida_rate_radps != 0.0,
+          "rida_rate_radps", "must be finite and non-zero");
+  require(config_.zupt_sigma_mps > 0.0, "zupt_sigma_mps", "must be > 0");
+  require(config_.encoder_sigma_rad > 0.0, "encoder_sigma_rad", "must be > 0");
+}
+
+OnlineNavigator::Tolerances OnlineNavigator::tolerances(double t) const {
+  const FilterNoise& n = config_.noise;
+  const InitialSigma& s0 = config_.sigma0;
+  Tolerances tol{};
+  tol.force = config_.force_tolerance_mps2 > 0.0
+                  ? config_.force_tolerance_mps2
+                  : 6.0 * kSqrt3 * n.accel_vrw_mps_per_sqrt_s / std::sqrt(t) +
+                        3.0 * s0.accel_bias_mps2 + 0.05;
+  tol.rate = config_.static_rate_tolerance_radps > 0.0
+                 ? config_.static_rate_tolerance_radps
+                 : earth::kRotationRate_radps +
+                       6.0 * kSqrt3 * n.gyro_arw_rad_per_sqrt_s / std::sqrt(t) +
+                       3.0 * kSqrt3 * s0.gyro_bias_radps + 0.005;
+  if (config_.spin_rate_tolerance_radps > 0.0) {
+    tol.spin_base = config_.spin_rate_tolerance_radps;
+    tol.spin_scale = 0.0;
+    tol.spin_counts = 0.0;
+  } else {
+    tol.spin_base = tol.rate;
+    tol.spin_scale = 3.0 * s0.gyro_scale_z;
+    tol.spin_counts = 2.0 * (2.0 * kPi / 5000.0) / t;
+  }
+  return tol;
+}
+
+OnlineNavigator::Quiet OnlineNavigator::classify(const OnlineSample& s,
+                                                 std::optional<double> encoder_rate) const {
+  const double t = ns_to_s(s.interval_ns);
+  const Tolerances tol = tolerances(t);
+  const double g = earth::normal_gravity_mps2(config_.lat_rad, config_.height_m);
+  const Eigen::Vector3d w = s.gyro_radps - gyro_bias_;
+  if (std::abs((s.accel_mps2 - accel_bias_).norm() - g) >= tol.force) return Quiet::kNo;
+  if (w.norm() < tol.rate) return Quiet::kStatic;
+  if (!encoder_rate || std::abs(*encoder_rate) < config_.min_spin_rate_radps) return Quiet::kNo;
+  const double r = *encoder_rate;
+  const double z_tol = tol.spin_base + tol.spin_scale * std::abs(r) + tol.spin_counts;
+  const double xy_tol = tol.rate + kSpinCrossAxisFraction * std::abs(r);
+  if (std::abs(w.z() - r) < z_tol && std::hypot(w.x(), w.y()) < xy_tol) return Quiet::kSpin;
+  return Quiet::kNo;
+}
+
+void OnlineNavigator::propagate(const Eigen::Vector3d& dtheta, const Eigen::Vector3d& dvel,
+                                double dt) {
+  // The filter's window averages C_nb: over a 56° interval the start attitude is not the mean,
+  // so the interval is split along its own rotation.
+  const Eigen::Matrix3d c0 = mech_->state().q_nb.toRotationMatrix();
+  const Eigen::Vector3d f_n = c0 * dvel / dt;
+  const int m = std::max(1, static_cast<int>(std::ceil(dtheta.norm() / kFilterSubstep_rad)));
+  for (int j = 0; j < m; ++j) {
+    const double frac = (j + 0.5) / m;
+    const Eigen::Matrix3d cj = c0 * quat_from_rotvec(frac * dtheta).toRotationMatrix();
+    filter_.accumulate(cj, f_n, dtheta.z() / dt, dt / m);
+  }
+  mech_->update(dtheta, dvel, dt);
+}
+
+void OnlineNavigator::align(std::uint64_t time_ns) {
+  const CoarseAlignment ca =
+      coarse_align(alignment_, config_.declination_rad, config_.initial_azimuth_rad);
+  NavState s0;
+  s0.time_s = ns_to_s(time_ns);
+  s0.q_nb = quat_from_euler(ca.attitude);
+  s0.lat_rad = config_.lat_rad;
+  s0.lon_rad = config_.lon_rad;
+  s0.height_m = config_.height_m;
+  mech_.emplace(s0, MechanizationOptions{.hold_height = true, .compensated_increments = true});
+  alignment_.clear();
+  alignment_.shrink_to_fit();
+  ref_pending_ = true;
+}
+
+void OnlineNavigator::establish_reference(const std::optional<double>& encoder_rad) {
+  if (!mech_ || !encoder_rad) return;
+  encoder_ref_.establish(filter_, mech_->state().q_nb, *encoder_rad, config_.encoder_sigma_rad);
+  ref_pending_ = false;
+  ref_valid_ = true;
+}
+
+void OnlineNavigator::feed_back() {
+  const StateVector& x = filter_.x();
+  NavState& s = mech_->mutable_state();
+  s.vel_ned_mps -= x.segment<3>(kVelocity);
+  s.q_nb = (quat_from_rotvec(-x.segment<3>(kAttitude)) * s.q_nb).normalized();
+  accel_bias_ += x.segment<3>(kAccelBias);
+  gyro_bias_ += x.segment<3>(kGyroBias);
+  gyro_scale_z_ += x(kGyroScaleZ);
+  if (encoder_ref_.established()) encoder_ref_.correct(x(kSpinReference));
+  filter_.reset_error_state();
+}
+
+OnlineSurvey OnlineNavigator::snapshot(std::uint64_t time_ns) const {
+  OnlineSurvey v;
+  const Eigen::Quaterniond& q = mech_->state().q_nb;
+  const Eigen::Matrix3d c = q.toRotationMatrix();
+  const Eigen::Matrix3d p_att = filter_.p().block<3, 3>(kAttitude, kAttitude);
+  const Eigen::Vector2d sig = hole_direction_sigma_rad(q, p_att);
+  v.end_ns = time_ns;
+  v.inclination_rad = inclination_of_body_z(c);
+  v.azimuth_rad = azimuth_of_body_z(c);
+  v.inclination_sigma_rad = sig(0);
+  v.azimuth_sigma_rad = sig(1);
+  v.attitude = euler_from_quat(q);
+  return v;
+}
+
+std::optional<OnlineSurvey> OnlineNavigator::close_stop() {
+  in_stop_ = false;
+  non_quiet_run_ = 0;
+  ref_valid_ = false;  // the housing moves with the string from here on
+  ref_pending_ = false;
+  if (!mech_) alignment_.clear();
+  if (!last_quiet_) return std::nullopt;
+  OnlineSurvey v = *last_quiet_;
+  last_quiet_.reset();
+  v.stop_index = counters_.stops;
+  v.start_ns = stop_start_ns_;
+  v.md_m = md_m_;
+  v.rotated = rotated_this_stop_;
+  surveys_.push_back(v);
+  ++counters_.surveys;
+  return v;
+}
+
+std::optional<OnlineSurvey> OnlineNavigator::finish() {
+  if (!in_stop_) return std::nullopt;
+  return close_stop();
+}
+
+OnlineStep OnlineNavigator::push(const OnlineSample& s) {
+  OnlineStep step;
+  const bool finite = s.gyro_radps.allFinite() && s.accel_mps2.allFinite() &&
+                      s.mag_ut.allFinite() && (!s.encoder_rad || std::isfinite(*s.encoder_rad));
+  if (!finite || s.interval_ns == 0 || (have_prev_ && s.time_ns <= prev_.time_ns) ||
+      s.interval_ns > s.time_ns) {
+    ++counters_.refused;
+    return step;
+  }
+  step.accepted = true;
+  ++counters_.samples;
+  const double t = ns_to_s(s.interval_ns);
+
+  std::optional<double> encoder_rate;
+  if (s.encoder_rad && last_encoder_) {
+    encoder_rate = (*s.encoder_rad - *last_encoder_) / ns_to_s(s.time_ns - last_encoder_ns_);
+  }
+  if (s.encoder_rad) {
+    last_encoder_ = s.encoder_rad;
+    last_encoder_ns_ = s.time_ns;
+  }
+  // Gap: this interval starts later than the previous one ended (by more than half of it).
+  double gap_s = 0.0;
+  if (have_prev_ && s.time_ns - s.interval_ns > prev_.time_ns) {
+    gap_s = ns_to_s(s.time_ns - s.interval_ns - prev_.time_ns);
+  }
+  const bool gap = gap_s > 0.5 * t;
+  if (gap) {
+    ++counters_.gaps;
+    counters_.missing_samples += static_cast<std::size_t>(std::llround(gap_s / t));
+    counters_.gap_time_s += gap_s;
+  }
+  const Quiet quiet = classify(s, encoder_rate);
+
+  // --- stop detection ------------------------------------------------------------------------
+  bool confirmed_now = false;
+  if (quiet != Quiet::kNo) {
+    non_quiet_run_ = 0;
+    if (!in_stop_) {
+      if (gap && gap_s > 0.5 * config_.stop_confirm_s) {  // too much unseen to date a stop
+        pending_.clear();
+        pending_s_ = 0.0;
+      }
+      pending_.push_back({s, quiet});
+      pending_s_ += t;
+      if (pending_s_ >= config_.stop_confirm_s - 1e-9) {
+        in_stop_ = true;
+        confirmed_now = true;
+        stop_start_ns_ = pending_.front().sample.time_ns - pending_.front().sample.interval_ns;
+        ++counters_.stops;
+        requested_this_stop_ = false;
+        rotated_this_stop_ = false;
+        ref_pending_ = mech_.has_value();
+        if (!mech_) {
+          alignment_.clear();
+          alignment_time_s_ = 0.0;
+          for (const Pending& p : pending_) {
+            if (p.quiet != Quiet::kStatic) continue;
+            alignment_.push_back({ns_to_s(p.sample.time_ns), p.sample.gyro_radps,
+                                  p.sample.accel_mps2, p.sample.mag_ut});
+            alignment_time_s_ += ns_to_s(p.sample.interval_ns);
+          }
+        }
+        pending_.clear();
+        pending_s_ = 0.0;
+      }
+    }
+  } else {
+    pending_.clear();
+    pending_s_ = 0.0;
+    if (in_stop_ && ++non_quiet_run_ >= config_.stop_end_samples) step.survey = close_stop();
+  }
+
+  // --- before alignment: collect the first stop's static samples ------------------------------
+  if (!mech_) {
+    mode_ = OnlineMode::kAligning;
+    if (in_stop_ && !confirmed_now) {
+      // Lost samples do not bias a static mean: the window only has to be static.
+      if (quiet == Quiet::kStatic) {
+        alignment_.push_back({ns_to_s(s.time_ns), s.gyro_radps, s.accel_mps2, s.mag_ut});
+        alignment_time_s_ += t;
+      } else if (quiet == Quiet::kSpin) {
+        alignment_.clear();
+        alignment_time_s_ = 0.0;
+      }
+    }
+    if (in_stop_ && !alignment_.empty() && alignment_time_s_ >= config_.alignment_s - 1e-9) {
+      align(s.time_ns);
+      establish_reference(s.encoder_rad);
+      last_quiet_ = snapshot(s.time_ns);
+    }
+    have_prev_ = true;
+    prev_ = s;
+    return step;
+  }
+
+  // --- navigate ------------------------------------------------------------------------------
+  // Sensor-error compensation of the increments: biases act in the turning body, so their
+  // effect over the interval is the mean attitude times the bias (mean_rotation).
+  auto corrected = [this](const OnlineSample& x, double dt) {
+    const Eigen::Vector3d dtheta_m = x.gyro_radps * dt;
+    const Eigen::Matrix3d mean_c = mean_rotation(dtheta_m);
+    Eigen::Vector3d dtheta =
+        rotvec_from_quat(quat_from_rotvec(-mean_c * gyro_bias_ * dt) * quat_from_rotvec(dtheta_m));
+    dtheta.z() /= (1.0 + gyro_scale_z_);
+    const Eigen::Vector3d dvel = x.accel_mps2 * dt - mean_c * accel_bias_ * dt;
+    return std::make_pair(dtheta, dvel);
+  };
+  if (gap && have_prev_) {
+    // Bridge with the mean of the two neighbours' rates and forces. What the lost samples held
+    // instead is unknown: a change of motion between the neighbours at an unknown instant
+    // (uniform: variance (d x gap)^2 / 12 along the change, in n) and the neighbours' own noise
+    // (N^2 / 2T per axis). The lost interval's own sensor noise is in Q through the window.
+    OnlineSample mid = s;
+    mid.gyro_radps = 0.5 * (s.gyro_radps + prev_.gyro_radps);
+    mid.accel_mps2 = 0.5 * (s.accel_mps2 + prev_.accel_mps2);
+    const Eigen::Matrix3d c_nb = mech_->state().q_nb.toRotationMatrix();
+    const Eigen::Vector3d dw_n = c_nb * (s.gyro_radps - prev_.gyro_radps) * gap_s;
+    const Eigen::Vector3d df_n = c_nb * (s.accel_mps2 - prev_.accel_mps2) * gap_s;
+    const auto [dtheta, dvel] = corrected(mid, gap_s);
+    propagate(dtheta, dvel, gap_s);
+    const double ng2 =
+        config_.noise.gyro_arw_rad_per_sqrt_s * config_.noise.gyro_arw_rad_per_sqrt_s;
+    const double na2 =
+        config_.noise.accel_vrw_mps_per_sqrt_s * config_.noise.accel_vrw_mps_per_sqrt_s;
+    StateMatrix& p = filter_.mutable_p();
+    p.block<3, 3>(kAttitude, kAttitude) +=
+        dw_n * dw_n.transpose() / 12.0 +
+        Eigen::Matrix3d::Identity() * (ng2 / (2.0 * t) * gap_s * gap_s);
+    p.block<3, 3>(kVelocity, kVelocity) +=
+        df_n * df_n.transpose() / 12.0 +
+        Eigen::Matrix3d::Identity() * (na2 / (2.0 * t) * gap_s * gap_s);
+  }
+  {
+    const auto [dtheta, dvel] = corrected(s, t);
+    propagate(dtheta, dvel, t);
+  }
+  const NavState& st = mech_->state();
+  const Eigen::Vector3d w_ie = earth_rate_ned_radps(st.lat_rad);
+  const Eigen::Vector3d w_en = transport_rate_ned_radps(st.lat_rad, st.height_m, st.vel_ned_mps);
+  filter_.predict(w_ie + w_en, 2.0 * w_ie + w_en);
+
+  const bool stopped = in_stop_ && quiet != Quiet::kNo;
+  if (gap) {
+    mode_ = OnlineMode::kOutage;
+  } else if (stopped) {
+    mode_ = quiet == Quiet::kSpin ? OnlineMode::kRida : OnlineMode::kZupt;
+  } else {
+    mode_ = OnlineMode::kNavigating;
+  }
+  if (in_stop_ && ref_pending_) establish_reference(s.encoder_rad);
+  bool any = false;
+  auto count = [&](const UpdateResult& r) {
+    if (r.accepted) {
+      ++counters_.updates_accepted;
+      any = true;
+    } else {
+      ++counters_.updates_rejected;
+    }
+  };
+  if (stopped) {
+    count(apply_zupt(filter_, st.vel_ned_mps, config_.zupt_sigma_mps, config_.zupt_gate_nis));
+  }
+  if (stopped && quiet == Quiet::kSpin && s.encoder_rad && ref_valid_) {
+    count(encoder_ref_.update(filter_, st.q_nb, *s.encoder_rad, config_.encoder_sigma_rad,
+                              config_.encoder_gate_nis));
+    rotated_this_stop_ = true;
+  }
+  if (any) feed_back();
+  if (stopped) last_quiet_ = snapshot(s.time_ns);
+
+  if (stopped && quiet == Quiet::kStatic && config_.request_rotation && !requested_this_stop_ &&
+      ns_to_s(s.time_ns - stop_start_ns_) >= config_.rida_request_after_static_s - 1e-9) {
+    requested_this_stop_ = true;
+    ++counters_.rotations_requested;
+    step.rotation = RotationRequest{s.time_ns, counters_.stops, config_.rida_rate_radps,
+                                    config_.rida_duration_s};
+  }
+  have_prev_ = true;
+  prev_ = s;
+  return step;
+}
+
+OnlineOutput OnlineNavigator::output() const {
+  OnlineOutput o;
+  o.mode = mode_;
+  o.in_stop = in_stop_;
+  o.time_ns = have_prev_ ? prev_.time_ns : 0;
+  o.gyro_bias_radps = gyro_bias_;
+  o.accel_bias_mps2 = accel_bias_;
+  o.gyro_scale_z = gyro_scale_z_;
+  if (!mech_) return o;
+  o.aligned = true;
+  const NavState& s = mech_->state();
+  o.q_nb = s.q_nb;
+  o.attitude = euler_from_quat(s.q_nb);
+  o.vel_ned_mps = s.vel_ned_mps;
+  const StateMatrix& p = filter_.p();
+  o.attitude_sigma_rad = euler_sigma_rad(s.q_nb, p.block<3, 3>(kAttitude, kAttitude));
+  for (int k = 0; k < 3; ++k) {
+    o.tilt_sigma_rad(k) = std::sqrt(std::max(0.0, p(kAttitude + k, kAttitude + k)));
+    o.vel_sigma_mps(k) = std::sqrt(std::max(0.0, p(kVelocity + k, kVelocity + k)));
+  }
+  return o;
+}
+
+}  // namespace ridanet::nav
