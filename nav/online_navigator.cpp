@@ -437,6 +437,9 @@ OnlineOutput OnlineNavigator::output() const {
   o.q_nb = s.q_nb;
   o.attitude = euler_from_quat(s.q_nb);
   o.vel_ned_mps = s.vel_ned_mps;
+  o.lat_rad = s.lat_rad;
+  o.lon_rad = s.lon_rad;
+  o.height_m = s.height_m;
   const StateMatrix& p = filter_.p();
   o.attitude_sigma_rad = euler_sigma_rad(s.q_nb, p.block<3, 3>(kAttitude, kAttitude));
   for (int k = 0; k < 3; ++k) {

@@ -124,6 +124,7 @@ struct OnlineOutput {
   Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
   Eigen::Vector3d vel_ned_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d vel_sigma_mps = Eigen::Vector3d::Zero();
+  double lat_rad = 0.0, lon_rad = 0.0, height_m = 0.0;
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   double gyro_scale_z = 0.0;

@@ -1,7 +1,7 @@
 # CLI tests: each test_*.cpp runs the built ridanet binary (RIDANET_BIN_DIR) as a user would.
 file(GLOB TEST_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # Tests of the CLI's pure parts compile the part itself instead (rules below).
-list(FILTER TEST_SRCS EXCLUDE REGEX "/test_(measure_view|sweep_plot)\\.cpp$")
+list(FILTER TEST_SRCS EXCLUDE REGEX "/test_(measure_view|sweep_plot|nav_increments)\\.cpp$")
 if(NOT RIDANET_WITH_BUS)  # `ridanet up` is built with the bus only
   list(FILTER TEST_SRCS EXCLUDE REGEX "/test_up_virtual\\.cpp$")
 endif()
@@ -20,3 +20,9 @@ ridanet_add_test(tools_test_sweep_plot
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_plot.cpp
           ${CMAKE_SOURCE_DIR}/tools/ridanet/sweep_plot.cpp
   LIBS nlohmann_json::nlohmann_json fmt::fmt LABELS tools)
+
+# `ridanet nav --format increments` against the online navigator run in the test itself.
+ridanet_add_test(tools_test_nav_increments
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_nav_increments.cpp
+  LIBS ridanet_nav nlohmann_json::nlohmann_json LABELS tools nav)
+add_dependencies(tools_test_nav_increments ridanet)

@@ -1,11 +1,15 @@
 // `ridanet nav`: the navigator offline.
 //   ridanet nav FILE [--method rida|zupt|none] [--skip-bad-rows] ...   replay a record, CSV out
 //   ridanet nav --monte-carlo --runs N --imu memsense|adis16488a|stim300 [--json] [--seed S]
+//   ridanet nav FILE --format increments [--json] ...   delivered increments, online navigator
 // Replay reads the thesis' 9-column text or ridanet's own record (nav/record_reader.hpp) and
 // writes one CSV row per filter epoch (10 Hz by default) to stdout or --output. A bad row stops
 // the run with its line number (exit 2) unless --skip-bad-rows, which skips and counts it.
 // The Monte Carlo runs the thesis experiment (nav/monte_carlo.hpp) and prints its table, or JSON
-// with --json. Progress goes to stderr.
+// with --json. Progress goes to stderr. `--format increments` replays the delivered-increment
+// CSV a navigator service wrote (nav/increment_csv.hpp) through nav/online_navigator, which finds
+// the stops itself: the same CSV rows, one per sample; --json prints the final attitude, stops,
+// rotation requests and surveys instead.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -21,8 +25,10 @@
 #include "nav/attitude.hpp"
 #include "nav/imu_preset.hpp"
 #include "nav/imu_simulator.hpp"
+#include "nav/increment_csv.hpp"
 #include "nav/monte_carlo.hpp"
 #include "nav/navigator.hpp"
+#include "nav/online_navigator.hpp"
 #include "nav/record_reader.hpp"
 #include "tools/ridanet/commands.hpp"
 
@@ -48,6 +54,9 @@ struct NavArgs {
   double rida_start_s = nav::kThesisStaticDuration_s;
   double thesis_accel_scale = 9.80665;
   double update_interval_s = 0.1;
+  // Increments (online navigator).
+  double rida_request_after_s = 120.0;
+  double rida_duration_s = nav::kThesisRotationDuration_s;
   // Monte Carlo.
   bool monte_carlo = false;
   int runs = 30;
@@ -73,6 +82,28 @@ nav::TimeInterval parse_outage(const std::string& s) {
   } catch (const std::exception&) {
     bad_input("--outage '" + s + "' must be START:END in seconds with END > START, e.g. 120:135");
   }
+}
+
+constexpr const char* kNavCsvHeader =
+    "time_s,mode,roll_deg,pitch_deg,azimuth_deg,vel_n_mps,vel_e_mps,vel_d_mps,lat_deg,"
+    "lon_deg,height_m,sigma_tilt_n_deg,sigma_tilt_e_deg,sigma_azimuth_deg,"
+    "gyro_bias_x_dph,gyro_bias_y_dph,gyro_bias_z_dph,gyro_scale_z_ppm\n";
+
+// One row of the nav CSV (both navigators print the same columns).
+void write_row(std::ostream& out, double time_s, std::string_view mode, const nav::EulerAngles& att,
+               const Eigen::Vector3d& vel, double lat_rad, double lon_rad, double height_m,
+               const Eigen::Vector3d& eps_sigma_rad, const Eigen::Vector3d& gyro_bias_radps,
+               double gyro_scale_z) {
+  constexpr double kDph = nav::kRadToDeg * 3600.0;
+  out << fmt::format(
+      "{:.4f},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.3f},{:.6f},{:.6f},"
+      "{:.6f},{:.3f},{:.3f},{:.3f},{:.1f}\n",
+      time_s, mode, att.roll_rad * nav::kRadToDeg, att.pitch_rad * nav::kRadToDeg,
+      att.azimuth_rad * nav::kRadToDeg, vel.x(), vel.y(), vel.z(), lat_rad * nav::kRadToDeg,
+      lon_rad * nav::kRadToDeg, height_m, eps_sigma_rad.x() * nav::kRadToDeg,
+      eps_sigma_rad.y() * nav::kRadToDeg, eps_sigma_rad.z() * nav::kRadToDeg,
+      gyro_bias_radps.x() * kDph, gyro_bias_radps.y() * kDph, gyro_bias_radps.z() * kDph,
+      gyro_scale_z * 1e6);
 }
 
 void run_monte_carlo(const NavArgs& a) {
@@ -133,15 +164,144 @@ void run_monte_carlo(const NavArgs& a) {
   row("ZUPT", r.zupt, kThesisZuptMeanAzimuthError_deg);
 }
 
+// The online navigator over a delivered-increment CSV (nav/increment_csv.hpp).
+void run_increments(const NavArgs& a) {
+  std::vector<nav::IncrementRow> rows;
+  try {
+    rows = a.file == "-" ? nav::read_increment_csv(std::cin, "<stdin>")
+                         : nav::read_increment_csv_file(a.file);
+  } catch (const nav::CsvError& e) {
+    bad_input(e.what());
+  }
+  if (rows.empty()) bad_input("'" + a.file + "' holds no samples");
+  nav::OnlineNavigatorConfig cfg;
+  // The arithmetic here is the contract of tests/tools/test_nav_increments.cpp (bit-identical).
+  cfg.lat_rad = a.lat_deg.value_or(nav::kThesisLabLatitude_deg) * nav::kDegToRad;
+  cfg.lon_rad = a.lon_deg.value_or(nav::kThesisLabLongitude_deg) * nav::kDegToRad;
+  cfg.height_m = a.height_m.value_or(nav::kThesisLabHeight_m);
+  cfg.declination_rad = a.declination_deg.value_or(nav::kThesisDeclination_deg) * nav::kDegToRad;
+  cfg.alignment_s = a.alignment_s;
+  if (a.azimuth_deg) cfg.initial_azimuth_rad = *a.azimuth_deg * nav::kDegToRad;
+  cfg.rida_request_after_static_s = a.rida_request_after_s;
+  cfg.rida_duration_s = a.rida_duration_s;
+  if (a.rida_rate_dps) cfg.rida_rate_radps = *a.rida_rate_dps * nav::kDegToRad;
+  nav::ImuPreset preset;
+  try {
+    preset = nav::imu_preset_by_name(a.imu);
+  } catch (const std::invalid_argument& e) {
+    bad_input(std::string("--imu: ") + e.what());
+  }
+  // Noise densities are rate-free; the quantisation term is the capsule's 150 Hz sensor's.
+  const nav::ImuErrorParams params = nav::imu_error_params(preset);
+  cfg.noise = nav::filter_noise_for(params, 1.0 / nav::kThesisSampleRate_hz);
+  cfg.sigma0 = nav::initial_sigma_for(params, cfg.sigma0.azimuth_rad);
+  std::optional<nav::OnlineNavigator> navigator;
+  try {
+    navigator.emplace(cfg);
+  } catch (const std::invalid_argument& e) {
+    bad_input(e.what());
+  }
+
+  std::ofstream file_out;
+  std::ostream* out = a.json ? nullptr : &std::cout;
+  if (!a.output.empty()) {
+    file_out.open(a.output);
+    if (!file_out) bad_input("cannot write --output '" + a.output + "'");
+    out = &file_out;
+  }
+  if (out) *out << kNavCsvHeader;
+  nlohmann::json requests = nlohmann::json::array();
+  for (const nav::IncrementRow& row : rows) {
+    const nav::OnlineStep step = navigator->push(row.sample);
+    if (step.rotation) {
+      requests.push_back({{"time_ns", step.rotation->time_ns},
+                          {"stop", step.rotation->stop_index},
+                          {"rate_dps", step.rotation->rate_radps * nav::kRadToDeg},
+                          {"duration_s", step.rotation->duration_s}});
+      if (!a.quiet) {
+        std::fprintf(stderr, "ridanet nav: stop %zu: R-IDA rotation requested at %.3f s\n",
+                     step.rotation->stop_index, static_cast<double>(step.rotation->time_ns) * 1e-9);
+      }
+    }
+    if (out && step.accepted && navigator->aligned()) {
+      const nav::OnlineOutput o = navigator->output();
+      write_row(*out, static_cast<double>(o.time_ns) * 1e-9, nav::to_string(o.mode), o.attitude,
+                o.vel_ned_mps, o.lat_rad, o.lon_rad, o.height_m, o.tilt_sigma_rad,
+                o.gyro_bias_radps, o.gyro_scale_z);
+    }
+  }
+  navigator->finish();
+  const nav::OnlineCounters& c = navigator->counters();
+  std::fprintf(stderr,
+               "ridanet nav: %zu samples used, %zu refused, %zu gaps (%zu samples missing, %.3f s "
+               "bridged), %zu stops, %zu rotations requested, %zu surveys, %zu updates (%zu gated "
+               "out)\n",
+               c.samples, c.refused, c.gaps, c.missing_samples, c.gap_time_s, c.stops,
+               c.rotations_requested, c.surveys, c.updates_accepted, c.updates_rejected);
+  if (!navigator->aligned()) {
+    std::fprintf(stderr,
+                 "ridanet nav: error: no stop of %.1f s static was found to align on; lower "
+                 "--alignment-s or check the record\n",
+                 a.alignment_s);
+    throw Exit{1};
+  }
+  if (a.json) {
+    const nav::OnlineOutput o = navigator->output();
+    nlohmann::json j;
+    j["format"] = "increments";
+    j["final"] = {{"time_ns", o.time_ns},
+                  {"mode", std::string(nav::to_string(o.mode))},
+                  {"roll_rad", o.attitude.roll_rad},
+                  {"pitch_rad", o.attitude.pitch_rad},
+                  {"azimuth_rad", o.attitude.azimuth_rad},
+                  {"roll_sigma_rad", o.attitude_sigma_rad.x()},
+                  {"pitch_sigma_rad", o.attitude_sigma_rad.y()},
+                  {"azimuth_sigma_rad", o.attitude_sigma_rad.z()},
+                  {"roll_deg", o.attitude.roll_rad * nav::kRadToDeg},
+                  {"pitch_deg", o.attitude.pitch_rad * nav::kRadToDeg},
+                  {"azimuth_deg", o.attitude.azimuth_rad * nav::kRadToDeg}};
+    j["counters"] = {{"samples", c.samples},
+                     {"refused", c.refused},
+                     {"gaps", c.gaps},
+                     {"missing_samples", c.missing_samples},
+                     {"stops", c.stops},
+                     {"rotations_requested", c.rotations_requested},
+                     {"surveys", c.surveys},
+                     {"updates_accepted", c.updates_accepted},
+                     {"updates_rejected", c.updates_rejected}};
+    j["rotation_requests"] = requests;
+    nlohmann::json surveys = nlohmann::json::array();
+    for (const nav::OnlineSurvey& v : navigator->surveys()) {
+      surveys.push_back(
+          {{"stop", v.stop_index},
+           {"start_ns", v.start_ns},
+           {"end_ns", v.end_ns},
+           {"md_m", std::isfinite(v.md_m) ? nlohmann::json(v.md_m) : nlohmann::json(nullptr)},
+           {"inclination_deg", v.inclination_rad * nav::kRadToDeg},
+           {"inclination_sigma_deg", v.inclination_sigma_rad * nav::kRadToDeg},
+           {"azimuth_deg", v.azimuth_rad * nav::kRadToDeg},
+           {"azimuth_sigma_deg", v.azimuth_sigma_rad * nav::kRadToDeg},
+           {"rotated", v.rotated}});
+    }
+    j["stops"] = c.stops;
+    j["surveys"] = surveys;
+    std::cout << j.dump(2) << '\n';
+  }
+}
+
 void run_replay(const NavArgs& a) {
   if (a.file.empty()) bad_input("give a record FILE to replay, or --monte-carlo");
+  if (a.format == "increments") {
+    run_increments(a);
+    return;
+  }
   nav::RecordOptions ro;
   if (a.format == "thesis") {
     ro.format = nav::RecordFormat::kThesis;
   } else if (a.format == "ridanet") {
     ro.format = nav::RecordFormat::kRidanet;
   } else if (a.format != "auto") {
-    bad_input("--format '" + a.format + "': use auto, thesis or ridanet");
+    bad_input("--format '" + a.format + "': use auto, thesis, ridanet or increments");
   }
   ro.skip_bad_rows = a.skip_bad_rows;
   ro.thesis_accel_scale_mps2 = a.thesis_accel_scale;
@@ -205,22 +365,11 @@ void run_replay(const NavArgs& a) {
     if (!file_out) bad_input("cannot write --output '" + a.output + "'");
     out = &file_out;
   }
-  *out << "time_s,mode,roll_deg,pitch_deg,azimuth_deg,vel_n_mps,vel_e_mps,vel_d_mps,lat_deg,"
-          "lon_deg,height_m,sigma_tilt_n_deg,sigma_tilt_e_deg,sigma_azimuth_deg,"
-          "gyro_bias_x_dph,gyro_bias_y_dph,gyro_bias_z_dph,gyro_scale_z_ppm\n";
+  *out << kNavCsvHeader;
   nav::Navigator navigator(cfg);
   navigator.on_epoch = [out](const nav::NavOutput& o) {
-    constexpr double kDph = nav::kRadToDeg * 3600.0;
-    *out << fmt::format(
-        "{:.4f},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.3f},{:.6f},{:.6f},"
-        "{:.6f},{:.3f},{:.3f},{:.3f},{:.1f}\n",
-        o.time_s, nav::to_string(o.mode), o.attitude.roll_rad * nav::kRadToDeg,
-        o.attitude.pitch_rad * nav::kRadToDeg, o.attitude.azimuth_rad * nav::kRadToDeg,
-        o.vel_ned_mps.x(), o.vel_ned_mps.y(), o.vel_ned_mps.z(), o.lat_rad * nav::kRadToDeg,
-        o.lon_rad * nav::kRadToDeg, o.height_m, o.attitude_sigma_rad.x() * nav::kRadToDeg,
-        o.attitude_sigma_rad.y() * nav::kRadToDeg, o.attitude_sigma_rad.z() * nav::kRadToDeg,
-        o.gyro_bias_radps.x() * kDph, o.gyro_bias_radps.y() * kDph, o.gyro_bias_radps.z() * kDph,
-        o.gyro_scale_z * 1e6);
+    write_row(*out, o.time_s, nav::to_string(o.mode), o.attitude, o.vel_ned_mps, o.lat_rad,
+              o.lon_rad, o.height_m, o.attitude_sigma_rad, o.gyro_bias_radps, o.gyro_scale_z);
   };
   try {
     for (std::size_t i = 0; i < rec.samples.size(); ++i) {
@@ -259,7 +408,10 @@ void add_nav_command(CLI::App& app) {
   cmd->add_option("file", args->file,
                   "Record to replay: the thesis' 9-column text (gyro deg/s, accel g, mag; "
                   "150 Hz) or a ridanet record ('-' = stdin)");
-  cmd->add_option("--format", args->format, "auto | thesis | ridanet")->capture_default_str();
+  cmd->add_option("--format", args->format,
+                  "auto | thesis | ridanet | increments (delivered-increment CSV: online "
+                  "navigator, stops found in the data)")
+      ->capture_default_str();
   cmd->add_option("--method", args->method, "Aiding: rida | zupt | none")->capture_default_str();
   cmd->add_option("--imu", args->imu,
                   "Noise model / Monte Carlo unit: memsense | adis16488a | stim300")
@@ -291,7 +443,15 @@ void add_nav_command(CLI::App& app) {
   cmd->add_flag("--monte-carlo", args->monte_carlo, "Run the thesis Monte Carlo experiment");
   cmd->add_option("--runs", args->runs, "Monte Carlo runs")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Monte Carlo seed")->capture_default_str();
-  cmd->add_flag("--json", args->json, "Monte Carlo: print JSON");
+  cmd->add_option("--rida-request-after-s", args->rida_request_after_s,
+                  "increments: request the R-IDA rotation after a stop has been static this long")
+      ->capture_default_str();
+  cmd->add_option("--rida-duration-s", args->rida_duration_s,
+                  "increments: duration of the requested rotation")
+      ->capture_default_str();
+  cmd->add_flag("--json", args->json,
+                "Monte Carlo / increments: print JSON (increments: final attitude and sigma, "
+                "stops, rotation requests, surveys)");
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args] {
     if (!(args->update_interval_s > 0.0)) bad_input("--update-interval-s must be > 0");
