@@ -159,6 +159,7 @@ void OnlineNavigator::propagate(const Eigen::Vector3d& dtheta, const Eigen::Vect
   // so the interval is split along its own rotation.
   const Eigen::Matrix3d c0 = mech_->state().q_nb.toRotationMatrix();
   const Eigen::Vector3d f_n = c0 * dvel / dt;
+  last_f_ned_ = f_n;
   const int m = std::max(1, static_cast<int>(std::ceil(dtheta.norm() / kFilterSubstep_rad)));
   for (int j = 0; j < m; ++j) {
     const double frac = (j + 0.5) / m;
@@ -254,8 +255,10 @@ OnlineStep OnlineNavigator::push(const OnlineSample& s) {
   const double t = ns_to_s(s.interval_ns);
 
   std::optional<double> encoder_rate;
+  double encoder_span_s = 0.0;
   if (s.encoder_rad && last_encoder_) {
-    encoder_rate = (*s.encoder_rad - *last_encoder_) / ns_to_s(s.time_ns - last_encoder_ns_);
+    encoder_span_s = ns_to_s(s.time_ns - last_encoder_ns_);
+    encoder_rate = (*s.encoder_rad - *last_encoder_) / encoder_span_s;
   }
   if (s.encoder_rad) {
     last_encoder_ = s.encoder_rad;
@@ -357,9 +360,27 @@ OnlineStep OnlineNavigator::push(const OnlineSample& s) {
     mid.gyro_radps = 0.5 * (s.gyro_radps + prev_.gyro_radps);
     mid.accel_mps2 = 0.5 * (s.accel_mps2 + prev_.accel_mps2);
     const Eigen::Matrix3d c_nb = mech_->state().q_nb.toRotationMatrix();
-    const Eigen::Vector3d dw_n = c_nb * (s.gyro_radps - prev_.gyro_radps) * gap_s;
-    const Eigen::Vector3d df_n = c_nb * (s.accel_mps2 - prev_.accel_mps2) * gap_s;
-    const auto [dtheta, dvel] = corrected(mid, gap_s);
+    Eigen::Vector3d dw_b = s.gyro_radps - prev_.gyro_radps;
+    if (in_stop_ && encoder_rate && encoder_span_s > 0.0) {
+      // In a stop the housing holds still, so the encoder counted the spin the lost samples
+      // would have shown: the turn about body z over the gap is the encoder's turn over gap and
+      // this interval less this interval's own (gyro minus bias and Earth rate), a 56°-per-
+      // interval guess replaced by a measurement. The change of motion then only matters
+      // across the spin axis.
+      const double earth_z = (c_nb.transpose() * earth_rate_ned_radps(config_.lat_rad)).z();
+      const double own_z = (s.gyro_radps.z() - gyro_bias_.z() - earth_z) * t;
+      const double gap_z = *encoder_rate * encoder_span_s - own_z;
+      mid.gyro_radps.z() = gap_z / gap_s + gyro_bias_.z() + earth_z;
+      dw_b.z() = 0.0;
+    }
+    const Eigen::Vector3d dw_n = c_nb * dw_b * gap_s;
+    // The neighbours' forces are resolved in different body frames (56° apart at the R-IDA
+    // rate): average them in n instead, then resolve in the body at the gap's start.
+    const Eigen::Vector3d dtheta = corrected(mid, gap_s).first;
+    const Eigen::Matrix3d c_end = c_nb * quat_from_rotvec(dtheta).toRotationMatrix();
+    const Eigen::Vector3d f_n_now = c_end * (s.accel_mps2 - accel_bias_);
+    const Eigen::Vector3d dvel = c_nb.transpose() * (0.5 * (last_f_ned_ + f_n_now)) * gap_s;
+    const Eigen::Vector3d df_n = (f_n_now - last_f_ned_) * gap_s;
     propagate(dtheta, dvel, gap_s);
     const double ng2 =
         config_.noise.gyro_arw_rad_per_sqrt_s * config_.noise.gyro_arw_rad_per_sqrt_s;

@@ -23,8 +23,9 @@
 //   navigating  outside stops: prediction only
 //   outage      the sample that closes a gap in the sequence (time_ns - interval_ns later than
 //               the previous sample's time_ns): the gap is bridged by prediction only, with the
-//               mean of the neighbours' rates and forces and extra process noise for what the
-//               lost samples could have held; the sample's own measurements are then used
+//               mean of the neighbours' rates and of their forces in n (in a stop the spin-axis
+//               turn from the encoder's count) and extra process noise for what the lost
+//               samples could have held; the sample's own measurements are then used
 // Once a stop has been static for `rida_request_after_static_s` (and the navigator is aligned),
 // push() returns one rotation request per stop (thesis §3.1.5: 281.25 °/s for 2 min); the
 // caller turns it into a signed motor command. When a stop ends (or at finish()) a survey record
@@ -216,6 +217,7 @@ class OnlineNavigator {
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();
   double gyro_scale_z_ = 0.0;
+  Eigen::Vector3d last_f_ned_ = Eigen::Vector3d::Zero();  // mean force of the last interval, n
   double md_m_;
   std::vector<OnlineSurvey> surveys_;
   OnlineCounters counters_;

@@ -133,6 +133,10 @@ TEST(OnlineNavigator, TenPercentLostSamplesAreBridgedCountedAndWidenSigma) {
   // Tilt (inclination) sigma grows with the losses. The hole azimuth sigma does not follow
   // monotonically (it comes through the spin's coupling of tilt and heading; see the report).
   EXPECT_GT(b.inclination_sigma_rad, a.inclination_sigma_rad);
+  // A gap across the motor's start must not leave a velocity error the ZUPT gate then refuses
+  // for ever (it did while the bridge averaged forces resolved 56° apart).
+  EXPECT_EQ(lossy.counters.updates_rejected, 0u);
+  EXPECT_LT(std::abs(b.inclination_rad - 30.0 * kDeg), 4.0 * b.inclination_sigma_rad + 0.01 * kDeg);
   bool saw_outage = false;
   for (OnlineMode m : lossy.modes) saw_outage = saw_outage || m == OnlineMode::kOutage;
   EXPECT_TRUE(saw_outage);
