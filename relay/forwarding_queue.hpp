@@ -20,6 +20,11 @@ struct QueuedPayload {
   Direction direction = Direction::uplink;
   std::vector<std::uint8_t> payload;
   TimeNs enqueued_ns = 0;
+  // Octets it occupies in the XBee's DI buffer until the module takes it for the air (0 when
+  // it is not in the module, or no UART is modelled).
+  std::size_t serial_octets = 0;
+  std::uint8_t api_frame_id = 0;  // the TX request's frame id (its TX status carries it back)
+  std::uint8_t mcu_resends = 0;   // times the MCU wrote it again after a CCA-failure status
 };
 
 class ForwardingQueue {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "relay/energy.hpp"
+#include "relay/xbee_api.hpp"
 
 namespace ridanet::relay {
 
@@ -36,6 +37,8 @@ std::string_view drop_reason_name(DropReason r) {
       return "no_route";
     case DropReason::oversize:
       return "oversize";
+    case DropReason::serial_buffer_full:
+      return "serial_buffer_full";
   }
   return "?";
 }
@@ -70,7 +73,8 @@ bool Station::needs_settlement(Ev kind) {
     case Ev::cca_end:
       return true;
     case Ev::tx_end:
-    case Ev::uart_done:
+    case Ev::serial_in:
+    case Ev::serial_out:
     case Ev::mac_kick:
       return false;
   }
@@ -84,6 +88,8 @@ bool Station::stale(const Event& e) const {
       return e.ref != mac_token_ || !in_flight_;
     case Ev::ack_timeout:
       return e.ref != mac_token_ || !in_flight_ || !in_flight_->awaiting_ack;
+    case Ev::serial_in:
+      return e.ref != di_token_ || !di_;
     default:
       return false;
   }
@@ -129,9 +135,17 @@ void Station::for_each_held(Direction d,
     if (item.direction == d) visit(item.payload);
   }
   if (in_flight_ && in_flight_->item.direction == d) visit(in_flight_->item.payload);
-  for (const auto& [id, t] : uart_) {
-    if (t.item.direction == d) visit(t.item.payload);
+  for (const QueuedPayload& q : mcu_queue_) {
+    if (q.direction == d) visit(q.payload);
   }
+  if (di_ && di_->item.direction == d) visit(di_->item.payload);
+  for (const DoItem& o : do_) {
+    if ((!o.status || o.deliver) && o.item.direction == d) visit(o.item.payload);
+  }
+}
+
+std::size_t Station::queue_depth() const {
+  return queue_.size() + mcu_queue_.size() + (di_ ? 1 : 0);
 }
 
 void Station::on_frame_heard(const AirFrame& frame) {
@@ -194,13 +208,11 @@ bool Station::submit(Direction d, TimeNs now_ns, std::vector<std::uint8_t> paylo
     drop(d, DropReason::oversize, now_ns, std::move(payload));
     return false;
   }
-  // TX16 API frame from the MCU into the radio.
-  return admit(d, std::move(payload), now_ns, kUartApiFramingOctets);
+  return admit(d, std::move(payload), now_ns);
 }
 
-bool Station::admit(Direction d, std::vector<std::uint8_t> payload, TimeNs at_ns,
-                    std::size_t uart_octets) {
-  if (queue_.size() + inbound_ >= queue_.capacity()) {
+bool Station::admit(Direction d, std::vector<std::uint8_t> payload, TimeNs at_ns) {
+  if (queue_depth() >= queue_.capacity()) {
     drop(d, DropReason::queue_full, at_ns, std::move(payload));
     return false;
   }
@@ -208,13 +220,141 @@ bool Station::admit(Direction d, std::vector<std::uint8_t> payload, TimeNs at_ns
     enqueue({d, std::move(payload), at_ns}, at_ns);
     return true;
   }
-  const TimeNs ready =
-      at_ns + static_cast<TimeNs>(uart_octets + payload.size()) * config_.uart_octet_ns;
-  ++inbound_;
-  const std::uint64_t id = next_transfer_++;
-  uart_.emplace(id, Transfer{{d, std::move(payload), at_ns}, false});
-  schedule(ready, Ev::uart_done, id);
+  // Into the MCU's queue; it goes to the module as a TX16 request when the line and CTS allow.
+  mcu_queue_.push_back({d, std::move(payload), at_ns});
+  note_queue_depth(at_ns);
+  mcu_pump(at_ns);
   return true;
+}
+
+TimeNs Station::serial_time_ns(std::size_t wire_octets) const {
+  return static_cast<TimeNs>(wire_octets) * config_.uart_octet_ns;
+}
+
+void Station::mcu_pump(TimeNs at_ns) {
+  if (di_ || !cts_ || mcu_queue_.empty()) return;
+  DiWrite w;
+  w.item = std::move(mcu_queue_.front());
+  mcu_queue_.pop_front();
+  // The TX16 request as the MCU writes it: its bytes decide the escapes (API mode 2).
+  XbeeTx16Request req;
+  if (config_.serial.tx_status) {
+    frame_id_ = static_cast<std::uint8_t>(frame_id_ == 0xFF ? 1 : frame_id_ + 1);
+    req.frame_id = frame_id_;
+    w.item.api_frame_id = frame_id_;
+  }
+  const int hop = routes_.current(w.item.direction);
+  req.destination = hop >= 0 ? station_address(hop) : kBroadcastAddress;
+  req.options = config_.ack ? 0 : xbee::kOptionDisableAck;
+  req.rf_data = w.item.payload;
+  const XbeeApiFrame frame = to_api_frame(req);
+  w.frame_octets = api_frame_octets(frame);
+  w.wire_octets = api_frame_wire_octets(frame, config_.serial.api_mode);
+  di_ = std::move(w);
+  ++c_.uart_in_frames;
+  c_.uart_in_octets += di_->wire_octets;
+  di_continue(at_ns);
+}
+
+void Station::di_continue(TimeNs at_ns) {
+  DiWrite& w = *di_;
+  const std::size_t high = config_.serial.cts_high_fill();
+  const std::size_t room = high > di_fill_ ? high - di_fill_ : 0;
+  const std::size_t remaining = w.frame_octets - w.written;
+  if (room == 0) {
+    // CTS is de-asserted before the next octet: the MCU waits for the module to take a frame.
+    cts_ = false;
+    w.paused = true;
+    ++c_.cts_holds;
+    return;
+  }
+  w.paused = false;
+  w.step = std::min(room, remaining);
+  // Octets cross the wire at one per octet time; escapes spread evenly over the frame (the
+  // whole frame, written without a hold, takes exactly wire_octets octet times).
+  const TimeNs total = serial_time_ns(w.wire_octets);
+  const auto before = static_cast<TimeNs>(
+      std::llround(static_cast<double>(total) * static_cast<double>(w.written) /
+                   static_cast<double>(w.frame_octets)));
+  const auto after = static_cast<TimeNs>(
+      std::llround(static_cast<double>(total) * static_cast<double>(w.written + w.step) /
+                   static_cast<double>(w.frame_octets)));
+  w.step_ns = after - before;
+  schedule(at_ns + w.step_ns, Ev::serial_in, ++di_token_);
+}
+
+void Station::on_serial_in(TimeNs at_ns) {
+  DiWrite& w = *di_;
+  w.written += w.step;
+  di_fill_ += w.step;
+  c_.uart_in_busy_ns += w.step_ns;
+  c_.di_high_water_octets = std::max(c_.di_high_water_octets, di_fill_);
+  if (di_fill_ > config_.serial.di_buffer_octets) {
+    throw std::logic_error("Station: the DI buffer overflowed under CTS flow control");
+  }
+  if (w.written < w.frame_octets) {
+    di_continue(at_ns);  // reached the CTS threshold: holds
+    return;
+  }
+  QueuedPayload item = std::move(w.item);
+  item.serial_octets = w.frame_octets;
+  di_.reset();
+  if (di_fill_ >= config_.serial.cts_high_fill()) cts_ = false;
+  enqueue(std::move(item), at_ns);
+  mcu_pump(at_ns);
+}
+
+void Station::module_took(QueuedPayload& item, TimeNs at_ns) {
+  if (item.serial_octets == 0) return;
+  di_fill_ -= item.serial_octets;
+  item.serial_octets = 0;
+  if (!cts_ && di_fill_ <= config_.serial.cts_resume_fill()) {
+    cts_ = true;
+    if (di_ && di_->paused) {
+      di_continue(at_ns);
+    } else {
+      mcu_pump(at_ns);
+    }
+  }
+}
+
+void Station::do_push(bool status, QueuedPayload item, bool deliver, std::size_t frame_octets,
+                      std::size_t wire_octets, TimeNs at_ns) {
+  do_fill_ += frame_octets;
+  c_.do_high_water_octets = std::max(c_.do_high_water_octets, do_fill_);
+  do_.push_back({status, std::move(item), deliver, frame_octets, wire_octets});
+  do_pump(at_ns);
+}
+
+void Station::do_pump(TimeNs at_ns) {
+  if (do_busy_ || do_.empty()) return;
+  do_busy_ = true;
+  // RTS is never held off: the MCU reads whenever the module sends.
+  schedule(at_ns + serial_time_ns(do_.front().wire_octets), Ev::serial_out, 0);
+}
+
+void Station::on_serial_out(TimeNs at_ns, StationSink& sink) {
+  DoItem o = std::move(do_.front());
+  do_.pop_front();
+  do_busy_ = false;
+  do_fill_ -= o.frame_octets;
+  ++c_.uart_out_frames;
+  c_.uart_out_octets += o.wire_octets;
+  c_.uart_out_busy_ns += serial_time_ns(o.wire_octets);
+  if (o.status) {
+    ++c_.tx_status_frames;
+    if (o.deliver) {
+      // A CCA-failure status with the packet the MCU still holds: to the head of its queue.
+      mcu_queue_.push_front(std::move(o.item));
+      mcu_pump(at_ns);
+    }
+  } else if (o.deliver) {
+    ++c_.delivered;
+    sink.deliver(o.item.direction, o.item.payload, at_ns);
+  } else if (admit(o.item.direction, std::move(o.item.payload), at_ns)) {
+    ++c_.forwarded;
+  }
+  do_pump(at_ns);
 }
 
 void Station::enqueue(QueuedPayload item, TimeNs at_ns) {
@@ -252,10 +392,11 @@ void Station::drop(Direction d, DropReason r, TimeNs at_ns, std::vector<std::uin
 }
 
 void Station::note_queue_depth(TimeNs at_ns) {
+  path_high_water_ = std::max(path_high_water_, queue_depth());
   StationEvent e;
   e.kind = StationEventKind::queue_depth;
   e.at_ns = at_ns;
-  e.queue_depth = queue_.size();
+  e.queue_depth = queue_depth();
   pending_events_.push_back(e);
 }
 
@@ -317,20 +458,12 @@ void Station::handle(const Event& e, StationSink& sink) {
       kick_pending_ = false;
       try_start_frame(e.at_ns);
       break;
-    case Ev::uart_done: {
-      auto it = uart_.find(e.ref);
-      if (it == uart_.end()) break;
-      Transfer t = std::move(it->second);
-      uart_.erase(it);
-      if (t.deliver) {
-        ++c_.delivered;
-        sink.deliver(t.item.direction, t.item.payload, e.at_ns);
-      } else {
-        --inbound_;
-        enqueue(std::move(t.item), e.at_ns);
-      }
+    case Ev::serial_in:
+      if (e.ref == di_token_ && di_) on_serial_in(e.at_ns);
       break;
-    }
+    case Ev::serial_out:
+      on_serial_out(e.at_ns, sink);
+      break;
     case Ev::rx_start:
       on_rx_start(e.ref, e.at_ns);
       break;
@@ -400,6 +533,7 @@ void Station::try_start_frame(TimeNs now_ns) {
     }
     InFlight f;
     f.item = queue_.pop();
+    module_took(f.item, now_ns);
     f.hop = *hop;
     f.sequence = next_sequence_++;
     if (hop->probe) ++c_.probes;
@@ -411,7 +545,9 @@ void Station::try_start_frame(TimeNs now_ns) {
     in_flight_ = std::move(f);
     note_queue_depth(now_ns);
     ++mac_token_;
-    const MacAction a = mac_.start(now_ns, octets, config_.ack, rng_);
+    // The firmware's time from the TX request to CSMA (with a UART: the module's processing).
+    const TimeNs start = now_ns + (config_.uart_octet_ns > 0 ? config_.serial.module_processing_ns : 0);
+    const MacAction a = mac_.start(start, octets, config_.ack, rng_);
     in_flight_->cca_start_ns = a.at_ns;
     schedule(a.at_ns + a.duration_ns, Ev::cca_end, mac_token_);
     return;
@@ -465,6 +601,28 @@ void Station::finish_frame(const MacAction& a) {
   mac_idle_from_ns_ = a.at_ns;
   const Direction d = f.item.direction;
   const TimeNs t = a.at_ns;
+  const bool resend = config_.uart_octet_ns > 0 && config_.serial.tx_status &&
+                      a.outcome == MacOutcome::channel_access_failure && !f.hop.probe &&
+                      f.item.mcu_resends < config_.serial.mcu_resends_on_cca_failure;
+  if (config_.uart_octet_ns > 0 && config_.serial.tx_status) {
+    // TX status (0x89) to the MCU once the module knows the outcome; it queues on the line out.
+    // After a CCA failure the MCU, which still holds the packet, writes it again when it reads
+    // the status.
+    QueuedPayload again;
+    if (resend) {
+      again = std::move(f.item);
+      ++again.mcu_resends;
+    }
+    do_push(true, std::move(again), resend, xbee::kTxStatusFrameOctets,
+            api_frame_wire_octets(
+                to_api_frame(XbeeTxStatus{f.item.api_frame_id, a.outcome == MacOutcome::success
+                                                         ? XbeeTxStatusCode::success
+                                                         : (a.outcome == MacOutcome::no_ack
+                                                                ? XbeeTxStatusCode::no_ack
+                                                                : XbeeTxStatusCode::cca_failure)}),
+                config_.serial.api_mode),
+            t);
+  }
   if (a.outcome == MacOutcome::success) {
     ++c_.sent_ok;
     note_route(routes_.report_success(d, f.hop.index, t), t);
@@ -485,6 +643,8 @@ void Station::finish_frame(const MacAction& a) {
     } else {
       drop(d, DropReason::retries_exhausted, t, std::move(f.item.payload));
     }
+  } else if (resend) {
+    ++c_.mcu_resends;  // the MCU has it back (with the TX status) and writes it again
   } else {
     drop(d, DropReason::channel_access_failure, t, std::move(f.item.payload));
   }
@@ -598,26 +758,33 @@ void Station::on_good_frame(const MacFrame& f, int from, TimeNs end_ns, StationS
   const Direction d = from < config_.index ? Direction::uplink : Direction::downlink;
   const bool end_of_string = (d == Direction::uplink && config_.index == config_.stations - 1) ||
                              (d == Direction::downlink && config_.index == 0);
-  if (end_of_string) {
-    if (config_.uart_octet_ns == 0) {
-      ++c_.delivered;
-      sink.deliver(d, f.payload, end_ns);
-      return;
-    }
-    // RX16 API frame out of the radio to the MCU.
-    const TimeNs ready = end_ns + static_cast<TimeNs>(kUartApiFramingOctets + f.payload.size()) *
-                                      config_.uart_octet_ns;
-    const std::uint64_t id = next_transfer_++;
-    uart_.emplace(id, Transfer{{d, f.payload, end_ns}, true});
-    schedule(ready, Ev::uart_done, id);
+  if (end_of_string && config_.uart_octet_ns == 0) {
+    ++c_.delivered;
+    sink.deliver(d, f.payload, end_ns);
     return;
   }
-  if (seen_payload(d, f.payload)) {
+  if (!end_of_string && seen_payload(d, f.payload)) {
     ++c_.duplicates_payload;
     return;
   }
-  // Out of the radio to the relay MCU (RX16) and back in (TX16).
-  if (admit(d, f.payload, end_ns, 2 * kUartApiFramingOctets + f.payload.size())) ++c_.forwarded;
+  if (config_.uart_octet_ns == 0) {
+    if (admit(d, f.payload, end_ns)) ++c_.forwarded;
+    return;
+  }
+  // RX16 API frame out of the radio to the MCU, through the DO buffer; a packet that does not
+  // fit is dropped whole (its MAC ACK has gone out: the sender counts it as delivered).
+  XbeeRx16Indicator ind;
+  ind.source = station_address(from);
+  ind.rssi_minus_dbm = static_cast<std::uint8_t>(std::clamp(-c_.last_rssi_dbm, 0.0, 255.0));
+  ind.rf_data = f.payload;
+  const XbeeApiFrame frame = to_api_frame(ind);
+  const std::size_t octets = api_frame_octets(frame);
+  if (do_fill_ + octets > config_.serial.do_buffer_octets) {
+    drop(d, DropReason::serial_buffer_full, end_ns, f.payload);
+    return;
+  }
+  do_push(false, {d, f.payload, end_ns}, end_of_string, octets,
+          api_frame_wire_octets(frame, config_.serial.api_mode), end_ns);
 }
 
 bool Station::addressed_here(std::span<const std::uint8_t> psdu) const {
@@ -663,8 +830,8 @@ void Station::send_ack(std::uint8_t sequence, TimeNs at_ns, StationSink& sink) {
 
 StationCounters Station::counters(TimeNs now_ns) const {
   StationCounters c = c_;
-  c.queue_depth = queue_.size();
-  c.queue_high_water = queue_.high_water();
+  c.queue_depth = queue_depth();
+  c.queue_high_water = std::max(queue_.high_water(), path_high_water_);
   c.next_hop_up = routes_.current(Direction::uplink);
   c.next_hop_down = routes_.current(Direction::downlink);
   c.elapsed_ns = std::max<TimeNs>(0, now_ns - start_ns_);

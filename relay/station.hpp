@@ -57,8 +57,11 @@ enum class DropReason : std::uint8_t {
   channel_access_failure,
   no_route,
   oversize,  // payload larger than the radio's RF payload limit
+  // A received RF packet that did not fit the module's serial transmit (DO) buffer: the XBee
+  // drops it whole (90000982, "Flow control"), after its MAC ACK went out.
+  serial_buffer_full,
 };
-inline constexpr std::size_t kDropReasonCount = 5;
+inline constexpr std::size_t kDropReasonCount = 6;
 std::string_view drop_reason_name(DropReason r);
 
 enum class StationEventKind : std::uint8_t { route_change, drop, queue_depth };
@@ -149,6 +152,18 @@ struct StationCounters {
   TimeNs rx_time_ns = 0;
   TimeNs elapsed_ns = 0;
   double charge_used_c = 0.0;  // from TX / RX / idle time and the preset's currents
+  // The MCU <-> XBee serial link (zero without a UART).
+  std::uint64_t uart_in_octets = 0;   // MCU -> module, on the wire (escapes included)
+  std::uint64_t uart_out_octets = 0;  // module -> MCU
+  std::uint64_t uart_in_frames = 0;   // TX requests written
+  std::uint64_t uart_out_frames = 0;  // RX indicators and TX status frames read
+  std::uint64_t tx_status_frames = 0;
+  std::uint64_t mcu_resends = 0;  // TX requests written again after a CCA-failure status
+  std::uint64_t cts_holds = 0;  // times the MCU had to stop writing: CTS de-asserted
+  std::size_t di_high_water_octets = 0;
+  std::size_t do_high_water_octets = 0;
+  TimeNs uart_in_busy_ns = 0;  // time the MCU -> module line carried octets
+  TimeNs uart_out_busy_ns = 0;
   [[nodiscard]] std::uint64_t drops_total() const;
   [[nodiscard]] double charge_used_mah() const { return charge_used_c / 3.6; }
 };
@@ -185,8 +200,12 @@ class Station {
   [[nodiscard]] StationCounters counters(TimeNs now_ns) const;
   [[nodiscard]] const StationConfig& config() const { return config_; }
   [[nodiscard]] const RouteTable& routes() const { return routes_; }
-  // Queued payloads plus those on their way in over the UART (they hold a slot).
-  [[nodiscard]] std::size_t queue_depth() const { return queue_.size() + inbound_; }
+  // Payloads waiting to go on the air: queued in the MCU, being written over the UART, and
+  // complete in the module (the slots the queue capacity bounds).
+  [[nodiscard]] std::size_t queue_depth() const;
+  // Octets in the module's DI (serial receive) buffer and whether CTS is asserted.
+  [[nodiscard]] std::size_t di_fill_octets() const { return di_fill_; }
+  [[nodiscard]] bool cts_asserted() const { return cts_; }
   // Payloads this station holds in a direction: queued, on the UART, and the one its MAC is
   // sending.
   [[nodiscard]] std::size_t held(Direction d) const;
@@ -202,7 +221,8 @@ class Station {
     rx_start,
     ack_timeout,
     cca_end,
-    uart_done,
+    serial_in,   // the MCU -> module line reached the end of a frame or the CTS threshold
+    serial_out,  // the module -> MCU line finished a frame
     mac_kick
   };
   struct Event {
@@ -243,8 +263,18 @@ class Station {
   void schedule(TimeNs at_ns, Ev kind, std::uint64_t ref);
   void handle(const Event& e, StationSink& sink);
   bool submit(Direction d, TimeNs now_ns, std::vector<std::uint8_t> payload);
-  // Takes a payload into the queue after `uart_octets` on the UART (slot reserved at once).
-  bool admit(Direction d, std::vector<std::uint8_t> payload, TimeNs at_ns, std::size_t uart_octets);
+  // Takes a payload into the MCU's queue (with a UART) or the radio's (without).
+  bool admit(Direction d, std::vector<std::uint8_t> payload, TimeNs at_ns);
+  // The serial link: MCU writes to the module while CTS allows; the module's output line.
+  void mcu_pump(TimeNs at_ns);
+  void di_continue(TimeNs at_ns);
+  void on_serial_in(TimeNs at_ns);
+  void module_took(QueuedPayload& item, TimeNs at_ns);
+  void do_push(bool status, QueuedPayload item, bool deliver, std::size_t frame_octets,
+               std::size_t wire_octets, TimeNs at_ns);
+  void do_pump(TimeNs at_ns);
+  void on_serial_out(TimeNs at_ns, StationSink& sink);
+  [[nodiscard]] TimeNs serial_time_ns(std::size_t wire_octets) const;
   void enqueue(QueuedPayload item, TimeNs at_ns);
   void kick(TimeNs at_ns);
   void note_queue_depth(TimeNs at_ns);
@@ -295,13 +325,37 @@ class Station {
   std::array<std::uint64_t, 128> recent_payloads_{};
   std::size_t recent_cursor_ = 0;
 
-  struct Transfer {
+  // Serial link state (config_.uart_octet_ns > 0). The MCU's queue feeds the line into the
+  // module; complete frames wait in the module (queue_) and hold DI buffer octets until the
+  // radio takes them; the line out carries RX indicators and TX status frames in order.
+  struct DiWrite {
     QueuedPayload item;
-    bool deliver = false;  // out of the radio to the MCU at the end of the string
+    std::size_t frame_octets = 0;  // unescaped: what it occupies in the DI buffer
+    std::size_t wire_octets = 0;   // on the wire (escaped in API mode 2)
+    std::size_t written = 0;       // unescaped octets in the DI buffer so far
+    std::size_t step = 0;          // octets the scheduled serial_in event adds
+    TimeNs step_ns = 0;            // ... and the wire time they take
+    bool paused = false;           // CTS de-asserted mid-frame
   };
-  std::map<std::uint64_t, Transfer> uart_;
-  std::uint64_t next_transfer_ = 0;
-  std::size_t inbound_ = 0;  // queue slots reserved by transfers into the radio
+  struct DoItem {
+    bool status = false;  // a TX status frame (no payload unless the MCU resends it)
+    QueuedPayload item;
+    // RX: end of the string, to the application (else forward); status: carries the packet
+    // the MCU writes again (CCA failure).
+    bool deliver = false;
+    std::size_t frame_octets = 0;
+    std::size_t wire_octets = 0;
+  };
+  std::deque<QueuedPayload> mcu_queue_;
+  std::optional<DiWrite> di_;
+  std::uint64_t di_token_ = 0;
+  std::size_t di_fill_ = 0;
+  bool cts_ = true;
+  std::deque<DoItem> do_;
+  bool do_busy_ = false;
+  std::size_t do_fill_ = 0;
+  std::uint8_t frame_id_ = 0;
+  std::size_t path_high_water_ = 0;
 
   std::map<int, LinkReceiveStats> rx_from_;
   std::map<int, HopSendStats> tx_to_;

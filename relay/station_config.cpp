@@ -66,8 +66,8 @@ std::vector<StationConfig> derive_station_configs(const Scenario& s,
     c.csma = s.csma;
     c.ack = s.ack;
     c.queue_capacity = options.queue_capacity;
-    c.uart_octet_ns =
-        options.uart && s.uart_baud > 0 ? static_cast<TimeNs>(std::llround(10e9 / s.uart_baud)) : 0;
+    c.uart_octet_ns = options.uart ? uart_octet_ns(s.uart_baud) : 0;
+    c.serial = options.serial;
     c.route = options.route;
     c.seed = options.seed + static_cast<std::uint64_t>(k);
   }

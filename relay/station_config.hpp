@@ -16,6 +16,7 @@
 #include "relay/phy_constants.hpp"
 #include "relay/radio_preset.hpp"
 #include "relay/scenario.hpp"
+#include "relay/xbee_serial.hpp"
 
 namespace ridanet::relay {
 
@@ -80,8 +81,11 @@ struct StationConfig {
   // payload crosses it as an API frame with 9 octets of framing (TX16 0x01 into the radio at
   // the sending end, RX16 0x81 out of it at a receiving end; XBee 802.15.4 manual, API
   // frames), so a relay adds RX16 + TX16 transfer time per hop. 0: a radio that forwards by
-  // itself. Modelled as latency only (transfers in one direction do not queue behind each other).
+  // itself. Each direction is a serial resource: frames queue behind one another, the MCU
+  // writes only while the module's CTS is asserted, and TX status frames share the line out
+  // (relay/xbee_serial.hpp, `serial`).
   TimeNs uart_octet_ns = 0;
+  XbeeSerialConfig serial;
   RoutePolicy route;
   // Duplicate detection window for (source, MAC sequence): a frame repeating the last sequence
   // of its source within this time is a retransmission after a lost ACK (the longest MAC retry
@@ -106,6 +110,7 @@ struct StationConfigOptions {
   double hearing_below_noise_db = 10.0;
   std::optional<double> cca_threshold_dbm;  // default: sensitivity + 10 dB
   bool uart = true;  // model the MCU <-> XBee UART at the scenario's baud rate
+  XbeeSerialConfig serial;  // API mode, buffers, flow control, TX status (manual defaults)
 };
 
 // Short address of station `index` (1-based so that 0x0000 stays unused, XBee MY default).

@@ -18,6 +18,7 @@ class VirtualAir::Sink final : public StationSink {
   void deliver(Direction d, std::span<const std::uint8_t> payload, TimeNs arrival_ns) override {
     if (d == Direction::uplink) {
       air_.accounting_.on_received(payload, arrival_ns);
+      air_.totals_.last_uplink_delivery_ns = arrival_ns;
     } else {
       ++air_.totals_.downlink_delivered;
     }
@@ -48,6 +49,10 @@ VirtualAir::VirtualAir(std::vector<StationConfig> configs, VirtualAirOptions opt
                     return expected.packet_bytes(seq);
                   }) {
   if (configs_.size() < 2) throw std::invalid_argument("VirtualAir: needs at least 2 stations");
+  if (options_.load) {
+    const TimeNs first = source_.ready_ns(0);
+    load_.emplace(*options_.load, source_.ready_ns(1) - first, first);
+  }
   stations_.resize(configs_.size());
   restarts_.assign(configs_.size(), 0);
   scheduled_.assign(configs_.size(), kNever);
@@ -109,11 +114,15 @@ void VirtualAir::advance_station(int index, TimeNs t) {
   if (index == 0) top_up_bha(t);
 }
 
+bool VirtualAir::source_exhausted() const {
+  return options_.packet_limit && source_.next_sequence() >= *options_.packet_limit;
+}
+
 void VirtualAir::top_up_bha(TimeNs t) {
   auto& bha = stations_[0];
   if (!bha || t >= options_.source_duration_ns) return;
   if (options_.saturate) {
-    while (bha->queue_depth() < configs_[0].queue_capacity) {
+    while (bha->queue_depth() < configs_[0].queue_capacity && !source_exhausted()) {
       SourcePacket p = source_.take();
       accounting_.on_sent(p.sequence, t, p.bytes.size());
       bha->submit_uplink(t, std::move(p.bytes));
@@ -181,9 +190,10 @@ void VirtualAir::run_until(TimeNs until_ns) {
     }
     const TimeNs t_station = heap_.empty() ? kNever : heap_.front().at_ns;
     const TimeNs t_control = controls_.empty() ? kNever : controls_.front().at_ns;
+    const TimeNs next_source = load_ ? load_->peek_ns() : source_.next_ready_ns();
     const TimeNs t_source =
-        (!options_.saturate && source_.next_ready_ns() < options_.source_duration_ns)
-            ? source_.next_ready_ns()
+        (!options_.saturate && !source_exhausted() && next_source < options_.source_duration_ns)
+            ? next_source
             : kNever;
     const TimeNs t_downlink =
         next_downlink_ns_ < options_.source_duration_ns ? next_downlink_ns_ : kNever;
@@ -196,6 +206,7 @@ void VirtualAir::run_until(TimeNs until_ns) {
       apply(c);
     } else if (t == t_source) {
       SourcePacket p = source_.take();
+      if (load_) p.ready_ns = load_->pop_ns();
       accounting_.on_sent(p.sequence, p.ready_ns, p.bytes.size());
       if (stations_[0]) {
         stations_[0]->submit_uplink(t, std::move(p.bytes));

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "relay/load_source.hpp"
 #include "relay/station.hpp"
 #include "relay/stream_accounting.hpp"
 #include "relay/synthetic_source.hpp"
@@ -22,6 +23,13 @@ struct VirtualAirOptions {
   // Saturating source: keep the BHA's queue full (the capsule MCU hands the radio a packet
   // whenever it has room, as with UART flow control) instead of the stream's sample rate.
   bool saturate = false;
+  // When the BHA's MCU hands each packet over (not with saturate): periodic with clock drift,
+  // jittered or Poisson (relay/load_source.hpp). Unset: each packet at the time of its last
+  // sample (SyntheticSource::ready_ns), an ideal clock.
+  std::optional<LoadTiming> load;
+  // The source stops after this many packets (a fixed amount of data, as a throughput test
+  // sends); unset: it runs for source_duration_ns.
+  std::optional<std::uint64_t> packet_limit;
   TimeNs source_duration_ns = 10'000'000'000;  // source active for [0, this)
   TimeNs drain_ns = 5'000'000'000;             // then the string runs on to empty its queues
   TimeNs loss_timeout_ns = 5'000'000'000;      // surface: unseen for this long = missing
@@ -68,6 +76,7 @@ struct VirtualAirReport {
   std::uint64_t downlink_delivered = 0;
   std::uint64_t downlink_drops = 0;  // all stations, all reasons
   std::uint64_t frames_on_air = 0;
+  TimeNs last_uplink_delivery_ns = 0;  // when the surface's MCU last got a packet
   std::vector<TimedStationEvent> route_changes;
   [[nodiscard]] std::uint64_t uplink_drops_total() const;
 };
@@ -99,6 +108,7 @@ class VirtualAir {
   void refresh(int index);
   void on_transmit(int from, const AirFrame& frame);
   void top_up_bha(TimeNs t);
+  [[nodiscard]] bool source_exhausted() const;
   void apply(const Control& c);
 
   std::vector<StationConfig> configs_;
@@ -117,6 +127,7 @@ class VirtualAir {
   std::vector<int> dirty_;
   std::vector<Control> controls_;  // kept sorted by time
   SyntheticSource source_;
+  std::optional<LoadSchedule> load_;
   StreamAccounting accounting_;
   TimeNs now_ns_ = 0;
   TimeNs next_downlink_ns_ = kNever;

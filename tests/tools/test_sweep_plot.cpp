@@ -27,6 +27,8 @@ SweepRow ok_row(std::string value, uint64_t sent, uint64_t delivered, double los
   r.latency_p50_ms = p50;
   r.latency_p99_ms = p99;
   r.retries = retries;
+  r.goodput_min_bps = r.goodput_max_bps = goodput_bps;  // one seed: the spread is the value
+  r.loss_min_pct = r.loss_max_pct = loss_pct;
   return r;
 }
 
@@ -99,9 +101,54 @@ TEST(SweepCsv, KnownRowsGiveKnownText) {
       "hops", {ok_row("3", 1000, 990, 0.5, 12345.5, 10.5, 20.25, 42), failed_row("6", 2)});
   EXPECT_EQ(csv,
             "hops,status,exit_code,sent,delivered,loss_pct,goodput_bps,latency_p50_ms,"
-            "latency_p99_ms,retries,late_pct\n"
-            "3,ok,0,1000,990,0.5,12345.5,10.5,20.25,42,0\n"
-            "6,failed,2,,,,,,,,\n");
+            "latency_p99_ms,retries,late_pct,seeds,goodput_min_bps,goodput_max_bps,loss_min_pct,"
+            "loss_max_pct\n"
+            "3,ok,0,1000,990,0.5,12345.5,10.5,20.25,42,0,1,12345.5,12345.5,0.5,0.5\n"
+            "6,failed,2,,,,,,,,,,,,,\n");
+}
+
+TEST(SweepCsv, FilesFromBeforeTheSeedColumnsStillRead) {
+  const auto rows = parse_sweep_csv(
+      "hops,status,exit_code,sent,delivered,loss_pct,goodput_bps,latency_p50_ms,"
+      "latency_p99_ms,retries,late_pct\n3,ok,0,1000,990,0.5,12345.5,10.5,20.25,42,0\n");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].seeds, 1);
+  EXPECT_EQ(rows[0].goodput_min_bps, 12345.5);
+  EXPECT_EQ(rows[0].goodput_max_bps, 12345.5);
+  EXPECT_EQ(rows[0].loss_max_pct, 0.5);
+}
+
+TEST(SweepSeeds, AggregateIsMedianMinMaxOverTheSuccessfulRuns) {
+  const std::vector<SweepRow> runs{ok_row("40", 100, 99, 1.0, 30000.0, 5.0, 9.0, 1),
+                                   ok_row("40", 100, 100, 0.0, 10000.0, 7.0, 11.0, 2),
+                                   failed_row("40", 1),
+                                   ok_row("40", 100, 95, 5.0, 20000.0, 6.0, 10.0, 3)};
+  const SweepRow r = aggregate_seed_rows("40", runs);
+  EXPECT_TRUE(r.ok);
+  EXPECT_EQ(r.seeds, 3);
+  EXPECT_EQ(r.goodput_bps, 20000.0);
+  EXPECT_EQ(r.goodput_min_bps, 10000.0);
+  EXPECT_EQ(r.goodput_max_bps, 30000.0);
+  EXPECT_EQ(r.loss_pct, 1.0);
+  EXPECT_EQ(r.loss_min_pct, 0.0);
+  EXPECT_EQ(r.loss_max_pct, 5.0);
+  EXPECT_EQ(r.latency_p50_ms, 6.0);
+  EXPECT_EQ(r.sent, 300u);
+  EXPECT_EQ(r.delivered, 294u);
+  EXPECT_EQ(r.retries, 6u);
+  // Two runs: the median is their mean.
+  EXPECT_EQ(aggregate_seed_rows("40", {runs[0], runs[1]}).goodput_bps, 20000.0);
+  const SweepRow none = aggregate_seed_rows("40", {failed_row("40", 3), failed_row("40", 1)});
+  EXPECT_FALSE(none.ok);
+  EXPECT_EQ(none.exit_code, 3);
+  // Round trip of the seed columns.
+  const auto back = parse_sweep_csv(sweep_csv("rate", {r}));
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].seeds, 3);
+  EXPECT_EQ(back[0].goodput_min_bps, 10000.0);
+  EXPECT_EQ(back[0].goodput_max_bps, 30000.0);
+  EXPECT_EQ(back[0].loss_min_pct, 0.0);
+  EXPECT_EQ(back[0].loss_max_pct, 5.0);
 }
 
 TEST(SweepCsv, RoundTripsEveryField) {
@@ -266,6 +313,30 @@ TEST(SweepSvg, AllFailedStillDrawsAxesAndSaysSo) {
   EXPECT_EQ(svg.find("<polyline"), std::string::npos);
   EXPECT_NE(svg.find("failed (exit 1)"), std::string::npos);
   EXPECT_NE(svg.find("failed (exit 2)"), std::string::npos);
+}
+
+TEST(SweepSvg, ErrorBarsSpanMinToMaxThroughTheDrawnAxes) {
+  auto rows = hop_rows();
+  rows[0].goodput_min_bps = 20000.0;  // value "1": 20..34 kb/s around the 27 kb/s median
+  rows[0].goodput_max_bps = 34000.0;
+  rows[0].loss_min_pct = 0.0;
+  rows[0].loss_max_pct = 4.0;
+  const std::string svg = sweep_svg("hops", rows);
+  const Map gy = map_from(ticks(svg, "tick-goodput", "y"));
+  const Map ly = map_from(ticks(svg, "tick-loss", "y"));
+  const std::regex bar("<g class=\"(spread-goodput|spread-loss)\"[^>]*><line x1=\"[-0-9.]+\" "
+                       "y1=\"([-0-9.]+)\" x2=\"[-0-9.]+\" y2=\"([-0-9.]+)\"/>");
+  std::vector<std::smatch> found;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), bar); it != std::sregex_iterator();
+       ++it)
+    found.push_back(*it);
+  ASSERT_EQ(found.size(), 2u);  // only the row with a spread has bars
+  EXPECT_EQ(found[0][1], "spread-goodput");
+  EXPECT_NEAR(std::stod(found[0][2]), gy(20.0), kPxTol);
+  EXPECT_NEAR(std::stod(found[0][3]), gy(34.0), kPxTol);
+  EXPECT_EQ(found[1][1], "spread-loss");
+  EXPECT_NEAR(std::stod(found[1][2]), ly(0.0), kPxTol);
+  EXPECT_NEAR(std::stod(found[1][3]), ly(4.0), kPxTol);
 }
 
 }  // namespace

@@ -6,12 +6,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "relay/chain_budget.hpp"
 #include "relay/scenario.hpp"
 #include "relay/scenario_writer.hpp"
+#include "relay/serial_throughput.hpp"
 #include "tools/ridanet/commands.hpp"
 #include "tools/ridanet/scenario_options.hpp"
 
@@ -25,10 +27,22 @@ struct LinkbudgetOptions {
   ScenarioOptions scenario;
   std::string save_scenario_file;
   bool json = false;
+  bool no_sustained = false;
   std::uint64_t seed = 1;
 };
 
-nlohmann::json to_json(const Scenario& s, const ChainBudget& c) {
+// The rate the model sustains: the virtual air (MAC + UART) with this scenario, the seed's
+// stations, `ridanet up`'s default routes; every packet of the stream delivered.
+std::optional<relay::SustainedRate> sustained(const Scenario& s, const LinkbudgetOptions& o,
+                                              const ChainBudget& c) {
+  if (o.no_sustained || !c.connected) return std::nullopt;
+  relay::SustainedRateOptions so;
+  so.stations.seed = o.seed;
+  return relay::find_sustained_rate(s, so);
+}
+
+nlohmann::json to_json(const Scenario& s, const ChainBudget& c,
+                       const std::optional<relay::SustainedRate>& sr) {
   nlohmann::json hops = nlohmann::json::array();
   for (const auto& h : c.hops) {
     nlohmann::json j{{"index", h.index},
@@ -94,10 +108,22 @@ nlohmann::json to_json(const Scenario& s, const ChainBudget& c) {
             {"capacity_bps", c.capacity_bps},
             {"headroom", c.headroom},
             {"delivery_probability", c.end_to_end_delivery},
-            {"carries_stream", c.carries_stream}}}};
+            {"carries_stream", c.carries_stream},
+            {"capacity_kind", "analytic upper bound (hop goodput / min(hops, 3), UART 8N1)"},
+            {"sustained_bps", sr ? nlohmann::json(sr->payload_bps) : nlohmann::json(nullptr)},
+            {"sustained_packets_per_s",
+             sr ? nlohmann::json(sr->packets_per_s) : nlohmann::json(nullptr)},
+            {"sustained_sample_rate_hz",
+             sr ? nlohmann::json(sr->sample_rate_hz) : nlohmann::json(nullptr)},
+            {"sustained_kind",
+             "virtual air (MAC + queued UART model), highest rate with every packet delivered, "
+             "one seed"},
+            {"carries_stream_sustained",
+             sr ? nlohmann::json(sr->payload_bps >= c.required_bps) : nlohmann::json(nullptr)}}}};
 }
 
-void print_table(const Scenario& s, const ChainBudget& c) {
+void print_table(const Scenario& s, const ChainBudget& c,
+                 const std::optional<relay::SustainedRate>& sr) {
   std::printf("%s\n", s.name.c_str());
   if (!s.description.empty()) std::printf("  %s\n", s.description.c_str());
   std::printf("  %s, %s, ch %d (%.0f MHz), %.1f dBm, sensitivity %.1f dBm, noise floor %.1f dBm\n",
@@ -139,11 +165,18 @@ void print_table(const Scenario& s, const ChainBudget& c) {
       c.headroom, c.end_to_end_delivery,
       c.carries_stream ? "CARRIES the stream" : "does NOT carry the stream");
   // The radio capacity assumes air reused every 3 hops; stations that hear further (as in low-
-  // loss pipe) share more air, and relays lose channel access to a BHA that never backs off.
-  // 9.14 m in 5" pipe, 3 hops: 48.2 kb/s here, loss-free only up to ~28 kb/s in the model.
-  std::printf(
-      "(chain capacity is an upper bound; the MAC model's own answer for this string: "
-      "`ridanet up --air virtual` with the same flags and --rate-hz)\n");
+  // loss pipe) share more air, and the relays' UARTs queue: the model sustains less.
+  std::printf("analytic bound (upper): chain capacity %.0f b/s\n", c.capacity_bps);
+  if (sr) {
+    std::printf(
+        "sustained by the model (virtual air, MAC + queued UART, every packet delivered, "
+        "--seed's stations): %.0f b/s = %.2f packets/s = %.1f Hz sample rate -> %s\n",
+        sr->payload_bps, sr->packets_per_s, sr->sample_rate_hz,
+        sr->payload_bps >= c.required_bps ? "carries the stream" : "does NOT carry the stream");
+  } else {
+    std::printf("sustained by the model: not computed (%s)\n",
+                c.connected ? "--no-sustained" : "a hop does not close");
+  }
 }
 }  // namespace
 
@@ -157,6 +190,8 @@ void add_linkbudget_command(CLI::App& app) {
   add_scenario_options(*cmd, opts->scenario);
   cmd->add_option("--seed", opts->seed, "Seed of the MAC goodput simulation [1]");
   cmd->add_flag("--json", opts->json, "One JSON object on stdout instead of the table");
+  cmd->add_flag("--no-sustained", opts->no_sustained,
+                "Skip the virtual-air search for the rate the model sustains (faster)");
   cmd->add_option("--save-scenario", opts->save_scenario_file,
                   "Also write the effective scenario (file + flags) as TOML to FILE; "
                   "--scenario FILE reproduces this run");
@@ -171,10 +206,11 @@ void add_linkbudget_command(CLI::App& app) {
       throw Exit{2};
     }
     const ChainBudget c = relay::evaluate_chain(s, opts->seed);
+    const auto sr = sustained(s, *opts, c);
     if (opts->json) {
-      std::printf("%s\n", to_json(s, c).dump(2).c_str());
+      std::printf("%s\n", to_json(s, c, sr).dump(2).c_str());
     } else {
-      print_table(s, c);
+      print_table(s, c, sr);
     }
   });
 }

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   ridanet::cli::add_sweep_command(app);
 #endif
   ridanet::cli::add_linkbudget_command(app);
+  ridanet::cli::add_throughput_command(app);
   ridanet::cli::add_survey_command(app);
   ridanet::cli::add_nav_command(app);
   try {

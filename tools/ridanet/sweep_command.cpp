@@ -1,6 +1,7 @@
 // ridanet sweep: runs `ridanet up ... --summary DIR/run-<i>.json` once per value of one
-// variable, one after the other, and writes DIR/sweep.csv and DIR/sweep.svg (goodput and loss
-// against the variable). Every run is a row: a failed run is recorded with its exit code.
+// variable (N times with --seeds N: seeds 1..N), one after the other, and writes DIR/sweep.csv
+// and DIR/sweep.svg (goodput and loss against the variable: medians, with min..max over seeds).
+// Every value is a row: a value whose runs all failed is recorded with its exit code.
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
@@ -56,6 +57,7 @@ struct SweepOptions {
   std::string vary;
   std::vector<std::string> values;
   double duration_s = 0.0;
+  int seeds = 1;
   std::string out_dir;
   std::vector<std::string> up_args;  // the other flags, passed to `ridanet up` as given
 };
@@ -149,10 +151,10 @@ void run(const SweepOptions& o) {
   }
   for (const auto& a : o.up_args) {
     if (a == flag->second || a.rfind(flag->second + "=", 0) == 0 || a == "--summary" ||
-        a == "--duration") {
+        a == "--duration" || (o.seeds > 1 && (a == "--seed" || a.rfind("--seed=", 0) == 0))) {
       std::fprintf(stderr,
                    "ridanet sweep: %s is set by the sweep itself (--vary %s, --duration, "
-                   "--out); remove it from the other flags\n",
+                   "--out, --seed with --seeds); remove it from the other flags\n",
                    a.c_str(), o.vary.c_str());
       throw Exit{2};
     }
@@ -207,42 +209,52 @@ void run(const SweepOptions& o) {
       rows.push_back(r);
       continue;
     }
-    const fs::path summary = fs::path(o.out_dir) / fmt::format("run-{}.json", i + 1);
-    const fs::path log = fs::path(o.out_dir) / fmt::format("run-{}.log", i + 1);
-    fs::remove(summary, ec);
-    std::vector<std::string> argv{exe, "up"};
-    argv.insert(argv.end(), o.up_args.begin(), o.up_args.end());
-    const std::string up_value = o.vary == "hops" ? std::to_string(std::stol(value) + 1) : value;
-    argv.insert(argv.end(), {flag->second, up_value, "--duration", fmt::format("{}", o.duration_s),
-                             "--summary", summary.string()});
-    std::string cmdline;
-    for (std::size_t k = 1; k < argv.size(); ++k) cmdline += " " + argv[k];
-    std::fprintf(stderr, "[%zu/%zu] %s=%s: ridanet%s (log %s)\n", i + 1, n, o.vary.c_str(),
-                 value.c_str(), cmdline.c_str(), log.c_str());
-    const int rc = wait_run(spawn(argv, log.string()), wall_s, tty);
-    SweepRow row;
-    row.value = value;
-    row.exit_code = rc;
-    if (rc == 0) {
-      try {
-        std::ifstream f(summary);
-        if (!f) throw std::runtime_error("no summary file " + summary.string());
-        row = row_from_summary(value, rc, nlohmann::json::parse(f));
-      } catch (const std::exception& e) {
-        row.ok = false;
-        std::fprintf(stderr, "  failed: exit 0 but its summary is unusable: %s\n", e.what());
+    std::vector<SweepRow> runs;
+    for (int k = 1; k <= o.seeds && !g_interrupted; ++k) {
+      const std::string tag = o.seeds > 1 ? fmt::format("{}-seed{}", i + 1, k) : fmt::format("{}", i + 1);
+      const fs::path summary = fs::path(o.out_dir) / fmt::format("run-{}.json", tag);
+      const fs::path log = fs::path(o.out_dir) / fmt::format("run-{}.log", tag);
+      fs::remove(summary, ec);
+      std::vector<std::string> argv{exe, "up"};
+      argv.insert(argv.end(), o.up_args.begin(), o.up_args.end());
+      const std::string up_value = o.vary == "hops" ? std::to_string(std::stol(value) + 1) : value;
+      argv.insert(argv.end(), {flag->second, up_value, "--duration",
+                               fmt::format("{}", o.duration_s), "--summary", summary.string()});
+      if (o.seeds > 1) argv.insert(argv.end(), {"--seed", std::to_string(k)});
+      std::string cmdline;
+      for (std::size_t q = 1; q < argv.size(); ++q) cmdline += " " + argv[q];
+      std::fprintf(stderr, "[%zu/%zu] %s=%s%s: ridanet%s (log %s)\n", i + 1, n, o.vary.c_str(),
+                   value.c_str(), o.seeds > 1 ? fmt::format(" seed {}", k).c_str() : "",
+                   cmdline.c_str(), log.c_str());
+      const int rc = wait_run(spawn(argv, log.string()), wall_s, tty);
+      SweepRow row;
+      row.value = value;
+      row.exit_code = rc;
+      if (rc == 0) {
+        try {
+          std::ifstream f(summary);
+          if (!f) throw std::runtime_error("no summary file " + summary.string());
+          row = row_from_summary(value, rc, nlohmann::json::parse(f));
+        } catch (const std::exception& e) {
+          row.ok = false;
+          row.exit_code = 1;
+          std::fprintf(stderr, "  failed: exit 0 but its summary is unusable: %s\n", e.what());
+        }
       }
+      if (row.ok)
+        std::fprintf(stderr,
+                     "  ok: sent %llu, delivered %llu, loss %.2f %%, goodput %.2f kb/s, p50 %.1f "
+                     "ms, p99 %.1f ms, retries %llu, decisive-late frames %.2f %%\n",
+                     static_cast<unsigned long long>(row.sent),
+                     static_cast<unsigned long long>(row.delivered), row.loss_pct,
+                     row.goodput_bps / 1000.0, row.latency_p50_ms, row.latency_p99_ms,
+                     static_cast<unsigned long long>(row.retries), row.late_pct);
+      else if (rc != 0)
+        std::fprintf(stderr, "  FAILED: exit code %d (see %s)\n", rc, log.c_str());
+      runs.push_back(row);
     }
-    if (row.ok)
-      std::fprintf(stderr,
-                   "  ok: sent %llu, delivered %llu, loss %.2f %%, goodput %.2f kb/s, p50 %.1f "
-                   "ms, p99 %.1f ms, retries %llu, decisive-late frames %.2f %%\n",
-                   static_cast<unsigned long long>(row.sent),
-                   static_cast<unsigned long long>(row.delivered), row.loss_pct,
-                   row.goodput_bps / 1000.0, row.latency_p50_ms, row.latency_p99_ms,
-                   static_cast<unsigned long long>(row.retries), row.late_pct);
-    else if (rc != 0)
-      std::fprintf(stderr, "  FAILED: exit code %d (see %s)\n", rc, log.c_str());
+    SweepRow row = aggregate_seed_rows(value, runs);
+    if (runs.empty()) row.exit_code = kNotRun;
     rows.push_back(row);
   }
 
@@ -276,6 +288,10 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--duration", opts->duration_s, "seconds each run lasts (ridanet up --duration)")
       ->required()
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--seeds", opts->seeds,
+                  "runs per value with seeds 1..N (`up --seed k`); CSV and SVG give median, min, "
+                  "max [1]")
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--out", opts->out_dir, "folder for run-<i>.json/.log, sweep.csv, sweep.svg")
       ->required();
   cmd->allow_extras();

@@ -12,9 +12,18 @@
 namespace ridanet::cli {
 namespace {
 
-constexpr const char* kCsvFields =
+constexpr const char* kCsvFieldsV1 =
     "status,exit_code,sent,delivered,loss_pct,goodput_bps,latency_p50_ms,latency_p99_ms,retries,"
     "late_pct";
+constexpr const char* kCsvFields =
+    "status,exit_code,sent,delivered,loss_pct,goodput_bps,latency_p50_ms,latency_p99_ms,retries,"
+    "late_pct,seeds,goodput_min_bps,goodput_max_bps,loss_min_pct,loss_max_pct";
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 // Plot geometry (pixels): the data area and the whole picture.
 constexpr double kWidth = 760, kHeight = 440;
@@ -120,7 +129,48 @@ SweepRow row_from_summary(const std::string& value, int exit_code, const nlohman
   if (summary.contains("fidelity") && summary["fidelity"].is_object() &&
       summary["fidelity"].contains("late_share") && summary["fidelity"]["late_share"].is_number())
     r.late_pct = 100.0 * summary["fidelity"]["late_share"].get<double>();
+  r.goodput_min_bps = r.goodput_max_bps = r.goodput_bps;
+  r.loss_min_pct = r.loss_max_pct = r.loss_pct;
   return r;
+}
+
+SweepRow aggregate_seed_rows(const std::string& value, const std::vector<SweepRow>& runs) {
+  SweepRow out;
+  out.value = value;
+  std::vector<double> g, l, p50, p99, late;
+  for (const auto& r : runs) {
+    if (!r.ok) {
+      if (out.exit_code == 0) out.exit_code = r.exit_code;
+      continue;
+    }
+    g.push_back(r.goodput_bps);
+    l.push_back(r.loss_pct);
+    p50.push_back(r.latency_p50_ms);
+    p99.push_back(r.latency_p99_ms);
+    late.push_back(r.late_pct);
+    out.sent += r.sent;
+    out.delivered += r.delivered;
+    out.retries += r.retries;
+  }
+  if (g.empty()) {
+    out.ok = false;
+    out.seeds = 0;
+    if (out.exit_code == 0) out.exit_code = 1;
+    return out;
+  }
+  out.ok = true;
+  out.exit_code = 0;
+  out.seeds = static_cast<int>(g.size());
+  out.goodput_bps = median_of(g);
+  out.loss_pct = median_of(l);
+  out.latency_p50_ms = median_of(p50);
+  out.latency_p99_ms = median_of(p99);
+  out.late_pct = median_of(late);
+  out.goodput_min_bps = *std::min_element(g.begin(), g.end());
+  out.goodput_max_bps = *std::max_element(g.begin(), g.end());
+  out.loss_min_pct = *std::min_element(l.begin(), l.end());
+  out.loss_max_pct = *std::max_element(l.begin(), l.end());
+  return out;
 }
 
 std::string sweep_csv(const std::string& variable, const std::vector<SweepRow>& rows) {
@@ -135,11 +185,12 @@ std::string sweep_csv(const std::string& variable, const std::vector<SweepRow>& 
       throw std::runtime_error(
           fmt::format("sweep CSV: value `{}` contains a comma, quote or newline", r.value));
     if (r.ok)
-      out += fmt::format("{},ok,{},{},{},{},{},{},{},{},{}\n", r.value, r.exit_code, r.sent,
-                         r.delivered, r.loss_pct, r.goodput_bps, r.latency_p50_ms, r.latency_p99_ms,
-                         r.retries, r.late_pct);
+      out += fmt::format("{},ok,{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.value, r.exit_code,
+                         r.sent, r.delivered, r.loss_pct, r.goodput_bps, r.latency_p50_ms,
+                         r.latency_p99_ms, r.retries, r.late_pct, r.seeds, r.goodput_min_bps,
+                         r.goodput_max_bps, r.loss_min_pct, r.loss_max_pct);
     else
-      out += fmt::format("{},failed,{},,,,,,,,\n", r.value, r.exit_code);
+      out += fmt::format("{},failed,{},,,,,,,,,,,,,\n", r.value, r.exit_code);
   }
   return out;
 }
@@ -150,8 +201,12 @@ std::vector<SweepRow> parse_sweep_csv(const std::string& text, std::string* vari
   if (!std::getline(in, line)) throw std::runtime_error("sweep CSV: empty (no header line)");
   const auto header = split(line, ',');
   const auto expected = split(kCsvFields, ',');
-  if (header.size() != expected.size() + 1 ||
-      !std::equal(expected.begin(), expected.end(), header.begin() + 1))
+  const auto expected_v1 = split(kCsvFieldsV1, ',');
+  const bool v2 = header.size() == expected.size() + 1 &&
+                  std::equal(expected.begin(), expected.end(), header.begin() + 1);
+  const bool v1 = header.size() == expected_v1.size() + 1 &&
+                  std::equal(expected_v1.begin(), expected_v1.end(), header.begin() + 1);
+  if (!v1 && !v2)
     throw std::runtime_error(
         fmt::format("sweep CSV line 1: header `{}` is not `<variable>,{}`", line, kCsvFields));
   if (variable) *variable = header[0];
@@ -201,6 +256,16 @@ std::vector<SweepRow> parse_sweep_csv(const std::string& text, std::string* vari
       r.latency_p99_ms = num(8);
       r.retries = count(9);
       r.late_pct = num(10);
+      if (v2) {
+        r.seeds = static_cast<int>(count(11));
+        r.goodput_min_bps = num(12);
+        r.goodput_max_bps = num(13);
+        r.loss_min_pct = num(14);
+        r.loss_max_pct = num(15);
+      } else {
+        r.goodput_min_bps = r.goodput_max_bps = r.goodput_bps;
+        r.loss_min_pct = r.loss_max_pct = r.loss_pct;
+      }
     }
     rows.push_back(r);
   }
@@ -265,8 +330,8 @@ std::string sweep_svg(const std::string& variable, const std::vector<SweepRow>& 
   double g_max = 0.0, l_max = 0.0;
   for (const auto& r : rows)
     if (r.ok) {
-      g_max = std::max(g_max, r.goodput_bps / 1000.0);
-      l_max = std::max(l_max, r.loss_pct);
+      g_max = std::max({g_max, r.goodput_bps / 1000.0, r.goodput_max_bps / 1000.0});
+      l_max = std::max({l_max, r.loss_pct, r.loss_max_pct});
     }
   const auto gy = nice_axis(0.0, g_max, kBottom, kTop);
   const auto ly = nice_axis(0.0, std::max(l_max, 1.0), kBottom, kTop);
@@ -288,6 +353,21 @@ std::string sweep_svg(const std::string& variable, const std::vector<SweepRow>& 
         "<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3.5\" fill=\"#1f77b4\"/>\n"
         "<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"7\" height=\"7\" fill=\"#d62728\"/>\n",
         gx, gyp, gx - 3.5, lyp - 3.5);
+    // The spread over seeds: a bar from min to max with caps.
+    auto bar = [&](const char* cls, const char* colour, double lo_px, double hi_px, double dx) {
+      marks += fmt::format(
+          "<g class=\"{0}\" stroke=\"{1}\" stroke-width=\"1.5\"><line x1=\"{2:.2f}\" "
+          "y1=\"{3:.2f}\" x2=\"{2:.2f}\" y2=\"{4:.2f}\"/><line x1=\"{5:.2f}\" y1=\"{3:.2f}\" "
+          "x2=\"{6:.2f}\" y2=\"{3:.2f}\"/><line x1=\"{5:.2f}\" y1=\"{4:.2f}\" x2=\"{6:.2f}\" "
+          "y2=\"{4:.2f}\"/></g>\n",
+          cls, colour, gx + dx, lo_px, hi_px, gx + dx - 4, gx + dx + 4);
+    };
+    if (rows[i].goodput_max_bps > rows[i].goodput_min_bps)
+      bar("spread-goodput", "#1f77b4", gy.to_px(rows[i].goodput_min_bps / 1000.0),
+          gy.to_px(rows[i].goodput_max_bps / 1000.0), -2.0);
+    if (rows[i].loss_max_pct > rows[i].loss_min_pct)
+      bar("spread-loss", "#d62728", ly.to_px(rows[i].loss_min_pct), ly.to_px(rows[i].loss_max_pct),
+          2.0);
   }
   for (std::size_t i = 0; i < rows.size(); ++i)
     if (!rows[i].ok)

@@ -25,15 +25,29 @@ struct SweepRow {
   // Frames heard after a decision they could have changed, % of frames heard (summary
   // fidelity.late_share): above 0 the point is not exactly the model's.
   double late_pct = 0.0;
+  // Over the seeds of this value (`ridanet sweep --seeds N`): goodput_bps and loss_pct above
+  // are medians, these the extremes; with one seed they equal the value.
+  int seeds = 1;
+  double goodput_min_bps = 0.0;
+  double goodput_max_bps = 0.0;
+  double loss_min_pct = 0.0;
+  double loss_max_pct = 0.0;
 };
+
+// One row for a value run with several seeds: medians of goodput, loss, latencies and late
+// share, min and max of goodput and loss, sent/delivered/retries summed, over the runs that
+// succeeded (`seeds` counts them). No successful run: a failed row with the first failure's
+// exit code.
+SweepRow aggregate_seed_rows(const std::string& value, const std::vector<SweepRow>& runs);
 
 // A row from a run's summary (`ridanet up --summary`); throws std::runtime_error naming the
 // missing or mistyped key.
 SweepRow row_from_summary(const std::string& value, int exit_code, const nlohmann::json& summary);
 
 // CSV, header first: `<variable>,status,exit_code,sent,delivered,loss_pct,goodput_bps,
-// latency_p50_ms,latency_p99_ms,retries,late_pct`; status is `ok` or `failed` (numbers left
-// empty).
+// latency_p50_ms,latency_p99_ms,retries,late_pct,seeds,goodput_min_bps,goodput_max_bps,
+// loss_min_pct,loss_max_pct`; status is `ok` or `failed` (numbers left empty). The reader also
+// accepts files from before the seed columns (they read as one seed).
 std::string sweep_csv(const std::string& variable, const std::vector<SweepRow>& rows);
 // Reads what sweep_csv wrote; throws std::runtime_error naming the line and field.
 std::vector<SweepRow> parse_sweep_csv(const std::string& text, std::string* variable = nullptr);
@@ -50,7 +64,9 @@ LinearAxis nice_axis(double data_min, double data_max, double px_lo, double px_h
 
 // The plot: x is the varied value (numeric when every value parses as a number, else one slot
 // per value in order), left y goodput in kb/s, right y loss in %. Polylines id="goodput" and
-// id="loss" join the successful runs; failed runs are marked on the x axis with their exit code.
+// id="loss" join the successful runs (medians over seeds); where seeds differ, error bars
+// (class="spread-goodput" / "spread-loss") span min..max; failed runs are marked on the x axis
+// with their exit code.
 // Tick labels carry class="tick-x", "tick-goodput", "tick-loss" so a reader can recover the axes.
 std::string sweep_svg(const std::string& variable, const std::vector<SweepRow>& rows);
 

@@ -1,0 +1,73 @@
+// `ridanet throughput` as a user runs it: the fixed interface (goodput_bps, goodput_min_bps,
+// goodput_max_bps, elapsed_s), one hop bounded by what a 115 200-baud UART carries (8N1, 9
+// octets of TX16/RX16 framing around each packet: XBee 802.15.4 manual 90000982), fewer bits
+// per second with more hops, bad input exits 2.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/support/cli_run.hpp"
+
+namespace {
+using ridanet::test_support::run_ridanet;
+
+nlohmann::json run_json(const std::string& args) {
+  const auto r = run_ridanet("throughput " + args + " --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+TEST(ThroughputCommand, OneHopIsBoundedByTheUart) {
+  const auto j =
+      run_json("--firmware 802.15.4 --hops 1 --bytes 30000 --baud 115200 --seeds 3");
+  for (const char* k : {"goodput_bps", "goodput_min_bps", "goodput_max_bps", "elapsed_s"}) {
+    ASSERT_TRUE(j.contains(k)) << k;
+    ASSERT_TRUE(j[k].is_number()) << k;
+  }
+  const double p = j["packet_octets"].get<double>();
+  // Each packet crosses the BHA's UART as p + 9 octets of 10 bits: no more than this arrives.
+  const double uart_bps = p * 8.0 / ((p + 9.0) * 10.0 / 115200.0);
+  const double g = j["goodput_bps"].get<double>();
+  EXPECT_LE(g, uart_bps);
+  EXPECT_GE(g, 0.9 * uart_bps);  // one hop: the air (~4 ms a frame) keeps up with the UART
+  EXPECT_LE(j["goodput_min_bps"].get<double>(), g);
+  EXPECT_GE(j["goodput_max_bps"].get<double>(), g);
+  EXPECT_EQ(j["runs"].size(), 3u);
+  EXPECT_NEAR(j["elapsed_s"].get<double>(), 30000.0 * 8.0 / g, 0.05 * 30000.0 * 8.0 / g);
+}
+
+TEST(ThroughputCommand, MoreHopsCarryLess) {
+  const double g1 = run_json("--firmware 802.15.4 --hops 1 --bytes 20000 --baud 115200")
+                        ["goodput_bps"].get<double>();
+  const double g3 = run_json("--firmware 802.15.4 --hops 3 --bytes 20000 --baud 115200")
+                        ["goodput_bps"].get<double>();
+  EXPECT_LT(g3, g1);
+  EXPECT_GT(g3, 0.0);
+}
+
+TEST(ThroughputCommand, TextOutputHasTheFixedKeys) {
+  const auto r = run_ridanet("throughput --firmware 802.15.4 --hops 1 --bytes 5000 --baud 115200");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* k : {"goodput_bps ", "goodput_min_bps ", "goodput_max_bps ", "elapsed_s "}) {
+    EXPECT_NE(r.out.find(k), std::string::npos) << k;
+  }
+}
+
+TEST(ThroughputCommand, BadOrUnsupportedInputExits2) {
+  EXPECT_EQ(run_ridanet("throughput --firmware 802.15.4 --hops 0 --bytes 10 --baud 115200")
+                .exit_code,
+            2);
+  EXPECT_EQ(run_ridanet("throughput --firmware zigbee --hops 1 --bytes 10 --baud 115200")
+                .exit_code,
+            2);
+  const auto dm = run_ridanet("throughput --firmware digimesh --hops 1 --bytes 10 --baud 115200");
+  EXPECT_EQ(dm.exit_code, 2);
+  EXPECT_NE(dm.err.find("not modelled"), std::string::npos) << dm.err;
+  const auto dds = run_ridanet(
+      "throughput --firmware 802.15.4 --hops 1 --bytes 10 --baud 115200 --dds cyclonedds");
+  EXPECT_EQ(dds.exit_code, 2);
+  EXPECT_EQ(run_ridanet("throughput --help").exit_code, 0);
+}
+
+}  // namespace
