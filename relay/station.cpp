@@ -519,7 +519,9 @@ void Station::try_start_frame(TimeNs now_ns) {
     const std::optional<HopChoice> hop = routes_.choose(d, now_ns);
     if (!hop) {
       if (!routes_.has_candidates(d)) {
-        drop(d, DropReason::no_route, now_ns, queue_.pop().payload);
+        QueuedPayload gone = queue_.pop();
+        module_took(gone, now_ns);
+        drop(d, DropReason::no_route, now_ns, std::move(gone.payload));
         note_queue_depth(now_ns);
         continue;
       }
@@ -603,6 +605,7 @@ void Station::finish_frame(const MacAction& a) {
   const TimeNs t = a.at_ns;
   const bool resend = config_.uart_octet_ns > 0 && config_.serial.tx_status &&
                       a.outcome == MacOutcome::channel_access_failure && !f.hop.probe &&
+                      mac_.transmissions() == 0 &&
                       f.item.mcu_resends < config_.serial.mcu_resends_on_cca_failure;
   if (config_.uart_octet_ns > 0 && config_.serial.tx_status) {
     // TX status (0x89) to the MCU once the module knows the outcome; it queues on the line out.

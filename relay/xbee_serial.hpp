@@ -45,9 +45,12 @@ struct XbeeSerialConfig {
   std::size_t cts_reassert_space_octets = xbee::kCtsReassertSpace;
   std::size_t do_buffer_octets = xbee::kDoBufferOctets;
   bool tx_status = true;  // the MCU sets a frame id, so every TX request gets a TX status back
-  // The MCU's own policy (not the module's): after a TX status "CCA failure" (0x02) it writes
-  // the same TX request again, up to this many times (the module with RR = 0 gives up after
-  // macMaxCSMABackoffs; a store-and-forward relay still holds the packet). 0: drop it.
+  // The MCU's own policy (not the module's): after a TX status "CCA failure" (0x02) for a
+  // frame that never went on the air it writes the same TX request again, up to this many
+  // times (the module with RR = 0 gives up after macMaxCSMABackoffs; a store-and-forward relay
+  // still holds the packet). A frame sent at least once and then blocked is not resent: the
+  // next hop may have it already (its ACK lost), and a resend would arrive as a duplicate.
+  // 0: drop it.
   int mcu_resends_on_cca_failure = 3;
   // Firmware time from a complete TX request in the DI buffer to the start of CSMA.
   TimeNs module_processing_ns = 0;

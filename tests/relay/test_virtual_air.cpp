@@ -104,7 +104,10 @@ TEST(VirtualAir, SaturatingStreamKeepsExactAccounting) {
   const VirtualAirReport r = air.run();
   print("saturated 5 stations", r);
   expect_exact_accounting(r);
-  EXPECT_GT(r.stream.delivered, 1000u);
+  // 4 hops on one air, every packet crossing 5 UARTs: more than a quarter of what one
+  // 115 200-baud UART carries (11 520 octets/s / 97-octet TX16 frames = 118.8 packets/s) over
+  // the 20 s source.
+  EXPECT_GT(static_cast<double>(r.stream.delivered), 20.0 * 11520.0 / 97.0 / 4.0);
 }
 
 }  // namespace
@@ -249,9 +252,9 @@ TEST(VirtualAir, MultiHopGoodputFallsWithHopCountBelowTheSharedAirBound) {
   // (12) + data PPDU (6 + 99 octets) + turnaround + ACK PPDU (6 + 5 octets) + LIFS (40 symbols)
   // [IEEE 802.15.4-2006 6.9.9, Table 22, 7.5.1.3, 7.4.2] and carries 88 payload octets.
   const double symbol_s = 16e-6;
-  const double octet_s = 2 * symbol_s;
-  const double data_s = (6 + kDataPsduOctets) * octet_s;
-  const double ack_s = (6 + kAckPsduOctets) * octet_s;
+  const double air_octet_s = 2 * symbol_s;
+  const double data_s = (6 + kDataPsduOctets) * air_octet_s;
+  const double ack_s = (6 + kAckPsduOctets) * air_octet_s;
   const double cycle_s =
       8 * symbol_s + 12 * symbol_s + data_s + 12 * symbol_s + ack_s + 40 * symbol_s;
   const double g1_analytic = 88 * 8 / cycle_s;
@@ -259,16 +262,24 @@ TEST(VirtualAir, MultiHopGoodputFallsWithHopCountBelowTheSharedAirBound) {
   // turnaround + ACK (CCA, LIFS and backoff of one sender may overlap another's frame), so
   // g_n <= 704 bit / (n (data + turnaround + ACK)) whatever the MAC does.
   const double air_bound_1 = 88 * 8 / (data_s + 12 * symbol_s + ack_s);
+  // The MCU <-> XBee UART at 115 200 baud, 8N1, queues: each packet crosses the BHA's as a
+  // TX16 request of 88 + 9 octets (XBee 802.15.4 manual 90000982, API frames), so one hop can
+  // carry no more than 88 payload octets per 97 octet times, whatever the air does; at 1 hop
+  // that is below the air's cycle (g1_analytic), so the UART sets the pace.
+  const double octet_s = 10.0 / 115200.0;
+  const double uart_limit = 88 * 8 / (97 * octet_s);
+  const double g1_expected = std::min(g1_analytic, uart_limit);
   const CsmaParams xbee = xbee_csma_defaults();
   const double g1 = saturated_goodput_bps(1, xbee);
   const double g3 = saturated_goodput_bps(3, xbee);
   const double g6 = saturated_goodput_bps(6, xbee);
   std::printf(
-      "XBee RN=0 goodput 1/3/6 hops: %.0f / %.0f / %.0f b/s; analytic 1 hop %.0f; shared-air "
-      "bound %.0f / %.0f / %.0f; ratios g3/g1 %.3f g6/g1 %.3f (DigiMesh on S1 hardware "
-      "measured 27.0/10.9/5.78 kb/s: 0.404, 0.214)\n",
-      g1, g3, g6, g1_analytic, air_bound_1, air_bound_1 / 3, air_bound_1 / 6, g3 / g1, g6 / g1);
-  EXPECT_NEAR(g1, g1_analytic, 0.01 * g1_analytic);
+      "XBee RN=0 goodput 1/3/6 hops: %.0f / %.0f / %.0f b/s; analytic 1 hop %.0f (air), %.0f "
+      "(UART); shared-air bound %.0f / %.0f / %.0f; ratios g3/g1 %.3f g6/g1 %.3f (DigiMesh on "
+      "S1 hardware measured 27.0/10.9/5.78 kb/s: 0.404, 0.214)\n",
+      g1, g3, g6, g1_analytic, uart_limit, air_bound_1, air_bound_1 / 3, air_bound_1 / 6,
+      g3 / g1, g6 / g1);
+  EXPECT_NEAR(g1, g1_expected, 0.01 * g1_expected);
   EXPECT_LE(g3, air_bound_1 / 3);
   EXPECT_LE(g6, air_bound_1 / 6);
   EXPECT_GT(g1, g3);
@@ -282,8 +293,7 @@ TEST(VirtualAir, MultiHopGoodputFallsWithHopCountBelowTheSharedAirBound) {
   EXPECT_LE(s6, air_bound_1 / 6);
 
   // Offered just below what the string carries (>= 99 % delivered) instead of saturating the
-  // BHA: the shared air serialises the n transmissions of each packet, so the expectation is
-  // the one-hop cycle shared n ways, g1_analytic / n, and never more than the air bound.
+  // BHA: one hop is the UART's limit; more hops share the air (never more than the air bound).
   const double c1 = sustainable_goodput_bps(1);
   const double c3 = sustainable_goodput_bps(3);
   const double c6 = sustainable_goodput_bps(6);
@@ -291,9 +301,10 @@ TEST(VirtualAir, MultiHopGoodputFallsWithHopCountBelowTheSharedAirBound) {
       "sustainable (>= 99 %% delivered) goodput 1/3/6 hops: %.0f / %.0f / %.0f b/s; "
       "g1_analytic/n %.0f / %.0f / %.0f\n",
       c1, c3, c6, g1_analytic, g1_analytic / 3, g1_analytic / 6);
-  // (>= 99 % delivered lets the offered rate exceed capacity by up to 1 %.)
-  EXPECT_LE(c1, g1_analytic * 1.02);
-  EXPECT_GE(c1, g1_analytic * 0.95);
+  // (>= 99 % delivered lets the offered rate exceed capacity by up to 1 %, and the 32 packets
+  // the BHA's MCU queues still drain in the 5 s after the 20 s source.)
+  EXPECT_LE(c1, g1_expected * 1.01 + 32 * 88 * 8 / 20.0);
+  EXPECT_GE(c1, g1_expected * 0.95);
   EXPECT_LE(c3, air_bound_1 / 3);
   EXPECT_LE(c6, air_bound_1 / 6);
   EXPECT_GT(c1, c3);
