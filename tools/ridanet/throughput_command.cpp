@@ -1,6 +1,7 @@
 // ridanet throughput: Digi's throughput test in the model. B bytes pushed into the BHA's UART as
 // fast as CTS flow control allows, through H hops, out of the surface's UART; goodput = bytes
-// delivered / time of the last byte, per seed; median, min and max over seeds. Virtual air only
+// delivered / time of the last byte, per seed; median, min and max over seeds. Packets the
+// string drops are reported (lost_packets), not an error. Virtual air only
 // in this build (`--dds` is not wired yet: it exits 2 saying so).
 #include <fmt/format.h>
 
@@ -67,7 +68,11 @@ void run(const ThroughputCliOptions& o) {
       o.api_mode == 2 ? relay::XbeeApiMode::escaped : relay::XbeeApiMode::unescaped;
   const relay::ThroughputSummary r = relay::measure_serial_throughput(s, to);
   bool complete = true;
-  for (const auto& run : r.runs) complete = complete && run.complete;
+  std::uint64_t lost = 0;
+  for (const auto& run : r.runs) {
+    complete = complete && run.complete;
+    lost += run.packets - run.delivered_packets;
+  }
   const auto& first = r.runs.front();
   if (o.json) {
     nlohmann::json runs = nlohmann::json::array();
@@ -76,6 +81,7 @@ void run(const ThroughputCliOptions& o) {
                       {"goodput_bps", run.goodput_bps},
                       {"elapsed_s", run.elapsed_s},
                       {"delivered_packets", run.delivered_packets},
+                      {"lost_packets", run.packets - run.delivered_packets},
                       {"complete", run.complete}});
     }
     const nlohmann::json j{{"firmware", o.firmware},
@@ -93,6 +99,7 @@ void run(const ThroughputCliOptions& o) {
                            {"goodput_max_bps", r.goodput_max_bps},
                            {"elapsed_s", r.elapsed_median_s},
                            {"complete", complete},
+                           {"lost_packets", lost},
                            {"runs", runs}};
     std::printf("%s\n", j.dump(2).c_str());
   } else {
@@ -104,9 +111,11 @@ void run(const ThroughputCliOptions& o) {
         static_cast<unsigned long long>(first.packet_octets), o.baud, o.api_mode, o.seeds);
     std::printf("goodput_bps %.0f\ngoodput_min_bps %.0f\ngoodput_max_bps %.0f\nelapsed_s %.3f\n",
                 r.goodput_median_bps, r.goodput_min_bps, r.goodput_max_bps, r.elapsed_median_s);
-    if (!complete) std::printf("(not every packet arrived in at least one run)\n");
+    if (!complete)
+      std::printf("lost_packets %llu (over all seeds: dropped in the string, e.g. a relay MCU's "
+                  "full queue; goodput counts delivered bytes only)\n",
+                  static_cast<unsigned long long>(lost));
   }
-  if (!complete) throw Exit{1};
 }
 
 }  // namespace
