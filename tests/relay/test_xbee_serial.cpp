@@ -151,7 +151,7 @@ std::size_t escaped_tx16_octets(std::uint8_t frame_id, std::uint16_t dst,
 TEST(XbeeSerial, EscapingLengthensTheFrameOnTheWireAsTheManualSays) {
   // A payload of 20 x 0x7E, 20 x 0x7D, 20 x 0x11, 20 x 0x13 and 8 x 0x00.
   std::vector<std::uint8_t> rf;
-  for (std::uint8_t b : {0x7E, 0x7D, 0x11, 0x13}) rf.insert(rf.end(), 20, b);
+  for (int b : {0x7E, 0x7D, 0x11, 0x13}) rf.insert(rf.end(), 20, static_cast<std::uint8_t>(b));
   rf.insert(rf.end(), 8, 0x00);
   XbeeTx16Request req;
   req.frame_id = 1;

@@ -170,3 +170,29 @@ TEST(LinkbudgetCommand, SampleRateAboveFileLimitExits2NamingFlag) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--sample-rate-hz"), std::string::npos) << r.err;
 }
+
+// The rate the model sustains (virtual air, MAC + queued UART) beside the analytic bound: it
+// never exceeds the bound, nor what one 115 200-baud UART carries (the packet plus 9 octets of
+// TX16 framing per 10-bit octet), and each is labelled.
+TEST(LinkbudgetCommand, SustainedRateIsBelowTheAnalyticBoundAndLabelled) {
+  const CliRun r = run("--stations 4 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& e = j["end_to_end"];
+  ASSERT_TRUE(e["sustained_bps"].is_number());
+  const double sustained = e["sustained_bps"].get<double>();
+  const double rf = j["overhead"]["rf_payload_octets"].get<double>();
+  const double uart_bps = rf * 8.0 * 115200.0 / 10.0 / (rf + 9.0);
+  EXPECT_GT(sustained, 0.0);
+  EXPECT_LE(sustained, e["capacity_bps"].get<double>());
+  EXPECT_LE(sustained, uart_bps);
+  EXPECT_NE(e["capacity_kind"].get<std::string>().find("upper bound"), std::string::npos);
+  EXPECT_NE(e["sustained_kind"].get<std::string>().find("virtual air"), std::string::npos);
+  const CliRun t = run("--stations 4");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("analytic bound (upper)"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("sustained by the model"), std::string::npos) << t.out;
+  const CliRun skip = run("--stations 4 --json --no-sustained");
+  ASSERT_EQ(skip.exit_code, 0) << skip.err;
+  EXPECT_TRUE(nlohmann::json::parse(skip.out)["end_to_end"]["sustained_bps"].is_null());
+}

@@ -116,8 +116,8 @@ nlohmann::json to_json(const Scenario& s, const ChainBudget& c,
             {"sustained_sample_rate_hz",
              sr ? nlohmann::json(sr->sample_rate_hz) : nlohmann::json(nullptr)},
             {"sustained_kind",
-             "virtual air (MAC + queued UART model), highest rate with every packet delivered, "
-             "one seed"},
+             "virtual air (MAC + queued UART model, `ridanet up`'s default route-around), highest "
+             "rate with every packet delivered, one seed"},
             {"carries_stream_sustained",
              sr ? nlohmann::json(sr->payload_bps >= c.required_bps) : nlohmann::json(nullptr)}}}};
 }
@@ -169,8 +169,8 @@ void print_table(const Scenario& s, const ChainBudget& c,
   std::printf("analytic bound (upper): chain capacity %.0f b/s\n", c.capacity_bps);
   if (sr) {
     std::printf(
-        "sustained by the model (virtual air, MAC + queued UART, every packet delivered, "
-        "--seed's stations): %.0f b/s = %.2f packets/s = %.1f Hz sample rate -> %s\n",
+        "sustained by the model (virtual air, MAC + queued UART, route-around as `ridanet up`, "
+        "every packet delivered, --seed's stations): %.0f b/s = %.2f packets/s = %.1f Hz sample rate -> %s\n",
         sr->payload_bps, sr->packets_per_s, sr->sample_rate_hz,
         sr->payload_bps >= c.required_bps ? "carries the stream" : "does NOT carry the stream");
   } else {
