@@ -31,8 +31,8 @@ inline constexpr double kCrystalStabilityPpm = 50.0;
 
 struct LoadTiming {
   LoadKind kind = LoadKind::periodic;
-  double clock_ppm = 0.0;     // + runs fast (shorter periods), - slow
-  TimeNs jitter_rms_ns = 0;   // jittered only
+  double clock_ppm = 0.0;    // + runs fast (shorter periods), - slow
+  TimeNs jitter_rms_ns = 0;  // jittered only
   std::uint64_t seed = 1;
 };
 

@@ -82,8 +82,9 @@ SustainedRate find_sustained_rate(const Scenario& s, const SustainedRateOptions&
   const double per_packet = static_cast<double>(probe.samples_per_packet());
   // Upper end: the UART's TX16 frame rate (unescaped), or the one-hop air cycle without a UART.
   const double frame_octets = static_cast<double>(probe.packet_octets() + kUartApiFramingOctets);
-  double hi = s.uart_baud > 0 ? static_cast<double>(s.uart_baud) / xbee::kUartBitsPerOctet / frame_octets
-                              : 300.0;
+  double hi = s.uart_baud > 0
+                  ? static_cast<double>(s.uart_baud) / xbee::kUartBitsPerOctet / frame_octets
+                  : 300.0;
   if (!o.stations.uart) hi = 300.0;
   double lo = 0.0;
   for (int i = 0; i < o.steps; ++i) {

@@ -20,10 +20,10 @@ namespace ridanet::relay {
 
 struct ThroughputRun {
   std::uint64_t seed = 1;
-  std::uint64_t packets = 0;          // handed to the BHA's MCU
-  std::uint64_t packet_octets = 0;    // RF payload octets of each packet
+  std::uint64_t packets = 0;        // handed to the BHA's MCU
+  std::uint64_t packet_octets = 0;  // RF payload octets of each packet
   std::uint64_t delivered_packets = 0;
-  double elapsed_s = 0.0;  // first byte into the BHA's UART .. last byte out of the surface's
+  double elapsed_s = 0.0;    // first byte into the BHA's UART .. last byte out of the surface's
   double goodput_bps = 0.0;  // delivered payload bits / elapsed
   bool complete = false;     // every packet arrived
 };
@@ -53,7 +53,7 @@ struct SustainedRateOptions {
   StationConfigOptions stations;
   double source_s = 10.0;  // each trial's source duration (model time)
   double drain_s = 5.0;
-  int steps = 9;           // bisection steps
+  int steps = 9;                   // bisection steps
   std::optional<LoadTiming> load;  // source timing (default: ideal periodic)
 };
 

@@ -273,9 +273,9 @@ void Station::di_continue(TimeNs at_ns) {
   // Octets cross the wire at one per octet time; escapes spread evenly over the frame (the
   // whole frame, written without a hold, takes exactly wire_octets octet times).
   const TimeNs total = serial_time_ns(w.wire_octets);
-  const auto before = static_cast<TimeNs>(
-      std::llround(static_cast<double>(total) * static_cast<double>(w.written) /
-                   static_cast<double>(w.frame_octets)));
+  const auto before =
+      static_cast<TimeNs>(std::llround(static_cast<double>(total) * static_cast<double>(w.written) /
+                                       static_cast<double>(w.frame_octets)));
   const auto after = static_cast<TimeNs>(
       std::llround(static_cast<double>(total) * static_cast<double>(w.written + w.step) /
                    static_cast<double>(w.frame_octets)));
@@ -548,7 +548,8 @@ void Station::try_start_frame(TimeNs now_ns) {
     note_queue_depth(now_ns);
     ++mac_token_;
     // The firmware's time from the TX request to CSMA (with a UART: the module's processing).
-    const TimeNs start = now_ns + (config_.uart_octet_ns > 0 ? config_.serial.module_processing_ns : 0);
+    const TimeNs start =
+        now_ns + (config_.uart_octet_ns > 0 ? config_.serial.module_processing_ns : 0);
     const MacAction a = mac_.start(start, octets, config_.ack, rng_);
     in_flight_->cca_start_ns = a.at_ns;
     schedule(a.at_ns + a.duration_ns, Ev::cca_end, mac_token_);
@@ -618,11 +619,12 @@ void Station::finish_frame(const MacAction& a) {
     }
     do_push(true, std::move(again), resend, xbee::kTxStatusFrameOctets,
             api_frame_wire_octets(
-                to_api_frame(XbeeTxStatus{f.item.api_frame_id, a.outcome == MacOutcome::success
-                                                         ? XbeeTxStatusCode::success
-                                                         : (a.outcome == MacOutcome::no_ack
-                                                                ? XbeeTxStatusCode::no_ack
-                                                                : XbeeTxStatusCode::cca_failure)}),
+                to_api_frame(XbeeTxStatus{
+                    f.item.api_frame_id,
+                    a.outcome == MacOutcome::success
+                        ? XbeeTxStatusCode::success
+                        : (a.outcome == MacOutcome::no_ack ? XbeeTxStatusCode::no_ack
+                                                           : XbeeTxStatusCode::cca_failure)}),
                 config_.serial.api_mode),
             t);
   }

@@ -159,7 +159,7 @@ struct StationCounters {
   std::uint64_t uart_out_frames = 0;  // RX indicators and TX status frames read
   std::uint64_t tx_status_frames = 0;
   std::uint64_t mcu_resends = 0;  // TX requests written again after a CCA-failure status
-  std::uint64_t cts_holds = 0;  // times the MCU had to stop writing: CTS de-asserted
+  std::uint64_t cts_holds = 0;    // times the MCU had to stop writing: CTS de-asserted
   std::size_t di_high_water_octets = 0;
   std::size_t do_high_water_octets = 0;
   TimeNs uart_in_busy_ns = 0;  // time the MCU -> module line carried octets

@@ -109,7 +109,7 @@ struct StationConfigOptions {
   // Stations weaker than noise floor - this are not listed (they add < 0.5 dB of interference).
   double hearing_below_noise_db = 10.0;
   std::optional<double> cca_threshold_dbm;  // default: sensitivity + 10 dB
-  bool uart = true;  // model the MCU <-> XBee UART at the scenario's baud rate
+  bool uart = true;         // model the MCU <-> XBee UART at the scenario's baud rate
   XbeeSerialConfig serial;  // API mode, buffers, flow control, TX status (manual defaults)
 };
 

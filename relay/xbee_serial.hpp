@@ -29,12 +29,12 @@
 namespace ridanet::relay {
 
 namespace xbee {
-inline constexpr std::size_t kDiBufferOctets = 202;      // 90000982, "DI (Data In) buffer"
-inline constexpr std::size_t kCtsDeassertMargin = 17;    // ... "17 bytes away from being full"
-inline constexpr std::size_t kCtsReassertSpace = 34;     // ... "after the DI Buffer has 34 bytes"
-inline constexpr std::size_t kDoBufferOctets = 202;      // assumption: not given for the S1
-inline constexpr std::size_t kTxStatusFrameOctets = 7;   // 7E 00 03 89 id status checksum
-inline constexpr int kUartBitsPerOctet = 10;             // 8N1: start + 8 data + stop
+inline constexpr std::size_t kDiBufferOctets = 202;     // 90000982, "DI (Data In) buffer"
+inline constexpr std::size_t kCtsDeassertMargin = 17;   // ... "17 bytes away from being full"
+inline constexpr std::size_t kCtsReassertSpace = 34;    // ... "after the DI Buffer has 34 bytes"
+inline constexpr std::size_t kDoBufferOctets = 202;     // assumption: not given for the S1
+inline constexpr std::size_t kTxStatusFrameOctets = 7;  // 7E 00 03 89 id status checksum
+inline constexpr int kUartBitsPerOctet = 10;            // 8N1: start + 8 data + stop
 }  // namespace xbee
 
 // The octet time itself is StationConfig::uart_octet_ns (0: no UART).

@@ -71,8 +71,8 @@ TEST(LoadSource, PoissonGapsAreExponentialWithTheNominalMean) {
   const auto v = schedule(t, kN + 1);
   double sum = 0.0, sum2 = 0.0;
   for (int i = 0; i < kN; ++i) {
-    const double g = static_cast<double>(v[static_cast<std::size_t>(i) + 1] -
-                                         v[static_cast<std::size_t>(i)]);
+    const double g =
+        static_cast<double>(v[static_cast<std::size_t>(i) + 1] - v[static_cast<std::size_t>(i)]);
     sum += g;
     sum2 += g * g;
   }
@@ -141,7 +141,7 @@ TEST(LoadSource, JitteredLossAgainstRateIsMonotonicWithinTheSeedSpread) {
     // ... and its median is not below the lower rate's spread.
     EXPECT_GE(s[i].median + 1e-9, s[i - 1].min) << rates[i];
   }
-  EXPECT_EQ(s.front().max, 0.0);   // well below capacity: nothing lost
+  EXPECT_EQ(s.front().max, 0.0);    // well below capacity: nothing lost
   EXPECT_GT(s.back().median, 1.0);  // far above it: loss
 }
 

@@ -277,8 +277,8 @@ TEST(VirtualAir, MultiHopGoodputFallsWithHopCountBelowTheSharedAirBound) {
       "XBee RN=0 goodput 1/3/6 hops: %.0f / %.0f / %.0f b/s; analytic 1 hop %.0f (air), %.0f "
       "(UART); shared-air bound %.0f / %.0f / %.0f; ratios g3/g1 %.3f g6/g1 %.3f (DigiMesh on "
       "S1 hardware measured 27.0/10.9/5.78 kb/s: 0.404, 0.214)\n",
-      g1, g3, g6, g1_analytic, uart_limit, air_bound_1, air_bound_1 / 3, air_bound_1 / 6,
-      g3 / g1, g6 / g1);
+      g1, g3, g6, g1_analytic, uart_limit, air_bound_1, air_bound_1 / 3, air_bound_1 / 6, g3 / g1,
+      g6 / g1);
   EXPECT_NEAR(g1, g1_expected, 0.01 * g1_expected);
   EXPECT_LE(g3, air_bound_1 / 3);
   EXPECT_LE(g6, air_bound_1 / 6);

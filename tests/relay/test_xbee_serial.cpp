@@ -132,13 +132,9 @@ TEST(XbeeSerial, FlowControlledSenderNeverOverflowsTheDiBuffer) {
 std::size_t escaped_tx16_octets(std::uint8_t frame_id, std::uint16_t dst,
                                 const std::vector<std::uint8_t>& rf) {
   const std::size_t len = 5 + rf.size();
-  std::vector<std::uint8_t> after{static_cast<std::uint8_t>(len >> 8),
-                                  static_cast<std::uint8_t>(len & 0xFF),
-                                  0x01,
-                                  frame_id,
-                                  static_cast<std::uint8_t>(dst >> 8),
-                                  static_cast<std::uint8_t>(dst & 0xFF),
-                                  0x00};
+  std::vector<std::uint8_t> after{
+      static_cast<std::uint8_t>(len >> 8), static_cast<std::uint8_t>(len & 0xFF), 0x01, frame_id,
+      static_cast<std::uint8_t>(dst >> 8), static_cast<std::uint8_t>(dst & 0xFF), 0x00};
   after.insert(after.end(), rf.begin(), rf.end());
   unsigned sum = 0;
   for (std::size_t i = 2; i < after.size(); ++i) sum += after[i];

@@ -324,8 +324,9 @@ TEST(SweepSvg, ErrorBarsSpanMinToMaxThroughTheDrawnAxes) {
   const std::string svg = sweep_svg("hops", rows);
   const Map gy = map_from(ticks(svg, "tick-goodput", "y"));
   const Map ly = map_from(ticks(svg, "tick-loss", "y"));
-  const std::regex bar("<g class=\"(spread-goodput|spread-loss)\"[^>]*><line x1=\"[-0-9.]+\" "
-                       "y1=\"([-0-9.]+)\" x2=\"[-0-9.]+\" y2=\"([-0-9.]+)\"/>");
+  const std::regex bar(
+      "<g class=\"(spread-goodput|spread-loss)\"[^>]*><line x1=\"[-0-9.]+\" "
+      "y1=\"([-0-9.]+)\" x2=\"[-0-9.]+\" y2=\"([-0-9.]+)\"/>");
   std::vector<std::smatch> found;
   for (auto it = std::sregex_iterator(svg.begin(), svg.end(), bar); it != std::sregex_iterator();
        ++it)

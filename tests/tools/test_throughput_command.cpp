@@ -19,8 +19,7 @@ nlohmann::json run_json(const std::string& args) {
 }
 
 TEST(ThroughputCommand, OneHopIsBoundedByTheUart) {
-  const auto j =
-      run_json("--firmware 802.15.4 --hops 1 --bytes 30000 --baud 115200 --seeds 3");
+  const auto j = run_json("--firmware 802.15.4 --hops 1 --bytes 30000 --baud 115200 --seeds 3");
   for (const char* k : {"goodput_bps", "goodput_min_bps", "goodput_max_bps", "elapsed_s"}) {
     ASSERT_TRUE(j.contains(k)) << k;
     ASSERT_TRUE(j[k].is_number()) << k;
@@ -38,10 +37,12 @@ TEST(ThroughputCommand, OneHopIsBoundedByTheUart) {
 }
 
 TEST(ThroughputCommand, MoreHopsCarryLess) {
-  const double g1 = run_json("--firmware 802.15.4 --hops 1 --bytes 20000 --baud 115200")
-                        ["goodput_bps"].get<double>();
-  const double g3 = run_json("--firmware 802.15.4 --hops 3 --bytes 20000 --baud 115200")
-                        ["goodput_bps"].get<double>();
+  const double g1 =
+      run_json("--firmware 802.15.4 --hops 1 --bytes 20000 --baud 115200")["goodput_bps"]
+          .get<double>();
+  const double g3 =
+      run_json("--firmware 802.15.4 --hops 3 --bytes 20000 --baud 115200")["goodput_bps"]
+          .get<double>();
   EXPECT_LT(g3, g1);
   EXPECT_GT(g3, 0.0);
 }
@@ -55,11 +56,9 @@ TEST(ThroughputCommand, TextOutputHasTheFixedKeys) {
 }
 
 TEST(ThroughputCommand, BadOrUnsupportedInputExits2) {
-  EXPECT_EQ(run_ridanet("throughput --firmware 802.15.4 --hops 0 --bytes 10 --baud 115200")
-                .exit_code,
-            2);
-  EXPECT_EQ(run_ridanet("throughput --firmware zigbee --hops 1 --bytes 10 --baud 115200")
-                .exit_code,
+  EXPECT_EQ(
+      run_ridanet("throughput --firmware 802.15.4 --hops 0 --bytes 10 --baud 115200").exit_code, 2);
+  EXPECT_EQ(run_ridanet("throughput --firmware zigbee --hops 1 --bytes 10 --baud 115200").exit_code,
             2);
   const auto dm = run_ridanet("throughput --firmware digimesh --hops 1 --bytes 10 --baud 115200");
   EXPECT_EQ(dm.exit_code, 2);

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "relay/chain_budget.hpp"
@@ -170,7 +170,8 @@ void print_table(const Scenario& s, const ChainBudget& c,
   if (sr) {
     std::printf(
         "sustained by the model (virtual air, MAC + queued UART, route-around as `ridanet up`, "
-        "every packet delivered, --seed's stations): %.0f b/s = %.2f packets/s = %.1f Hz sample rate -> %s\n",
+        "every packet delivered, --seed's stations): %.0f b/s = %.2f packets/s = %.1f Hz sample "
+        "rate -> %s\n",
         sr->payload_bps, sr->packets_per_s, sr->sample_rate_hz,
         sr->payload_bps >= c.required_bps ? "carries the stream" : "does NOT carry the stream");
   } else {

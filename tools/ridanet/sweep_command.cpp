@@ -211,7 +211,8 @@ void run(const SweepOptions& o) {
     }
     std::vector<SweepRow> runs;
     for (int k = 1; k <= o.seeds && !g_interrupted; ++k) {
-      const std::string tag = o.seeds > 1 ? fmt::format("{}-seed{}", i + 1, k) : fmt::format("{}", i + 1);
+      const std::string tag =
+          o.seeds > 1 ? fmt::format("{}-seed{}", i + 1, k) : fmt::format("{}", i + 1);
       const fs::path summary = fs::path(o.out_dir) / fmt::format("run-{}.json", tag);
       const fs::path log = fs::path(o.out_dir) / fmt::format("run-{}.log", tag);
       fs::remove(summary, ec);

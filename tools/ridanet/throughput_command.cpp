@@ -112,9 +112,10 @@ void run(const ThroughputCliOptions& o) {
     std::printf("goodput_bps %.0f\ngoodput_min_bps %.0f\ngoodput_max_bps %.0f\nelapsed_s %.3f\n",
                 r.goodput_median_bps, r.goodput_min_bps, r.goodput_max_bps, r.elapsed_median_s);
     if (!complete)
-      std::printf("lost_packets %llu (over all seeds: dropped in the string, e.g. a relay MCU's "
-                  "full queue; goodput counts delivered bytes only)\n",
-                  static_cast<unsigned long long>(lost));
+      std::printf(
+          "lost_packets %llu (over all seeds: dropped in the string, e.g. a relay MCU's "
+          "full queue; goodput counts delivered bytes only)\n",
+          static_cast<unsigned long long>(lost));
   }
 }
 
@@ -129,7 +130,9 @@ void add_throughput_command(CLI::App& app) {
   cmd->add_option("--firmware", opts->firmware, "802.15.4|digimesh (digimesh: not modelled yet)")
       ->required()
       ->check(CLI::IsMember({"802.15.4", "digimesh"}));
-  cmd->add_option("--hops", opts->hops, "hops (stations - 1)")->required()->check(CLI::Range(1, 500));
+  cmd->add_option("--hops", opts->hops, "hops (stations - 1)")
+      ->required()
+      ->check(CLI::Range(1, 500));
   cmd->add_option("--bytes", opts->bytes, "bytes to send [100000]")
       ->required()
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100'000'000}));
@@ -141,7 +144,8 @@ void add_throughput_command(CLI::App& app) {
   cmd->add_option("--seeds", opts->seeds, "runs with seeds 1..N [1]")->check(CLI::Range(1, 1000));
   cmd->add_option("--api-mode", opts->api_mode, "XBee AP: 1 unescaped, 2 escaped [1]")
       ->check(CLI::IsMember({1, 2}));
-  cmd->add_option("--dds", opts->dds, "cyclonedds|fastdds|mixed: over a DDS string (not wired yet)");
+  cmd->add_option("--dds", opts->dds,
+                  "cyclonedds|fastdds|mixed: over a DDS string (not wired yet)");
   cmd->add_option("--scenario", opts->scenario_file, "scenario TOML (default: 5\" drill pipe)");
   cmd->add_flag("--json", opts->json, "one JSON object on stdout");
   cmd->callback([opts] { run(*opts); });
