@@ -21,5 +21,6 @@ void add_sweep_command(CLI::App& app);
 void add_up_command(CLI::App& app);
 void add_command_command(CLI::App& app);
 void add_verify_command(CLI::App& app);
+void add_throughput_command(CLI::App& app);
 
 }  // namespace ridanet::cli
