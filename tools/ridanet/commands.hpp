@@ -19,5 +19,6 @@ void add_nav_command(CLI::App& app);
 void add_measure_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_up_command(CLI::App& app);
+void add_monitor_command(CLI::App& app);
 
 }  // namespace ridanet::cli

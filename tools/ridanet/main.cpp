@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
 #ifdef RIDANET_WITH_BUS
   ridanet::cli::add_doctor_command(app);
   ridanet::cli::add_up_command(app);
+  ridanet::cli::add_monitor_command(app);
   ridanet::cli::add_measure_command(app);
   ridanet::cli::add_sweep_command(app);
 #endif

@@ -21,6 +21,9 @@
 #include "services/topics.hpp"
 #include "tools/ridanet/commands.hpp"
 #include "tools/ridanet/measure_view.hpp"
+#include "tools/ridanet/monitor_service.hpp"
+#include "tools/ridanet/monitor_terminal.hpp"
+#include "tools/ridanet/station_liveness.hpp"
 
 namespace ridanet::cli {
 namespace {
@@ -46,17 +49,6 @@ struct MeasureOptions {
 // long (stations report about once a second, so every live one is heard well within it).
 constexpr double kStationSettle_s = 2.5;
 
-// A station is silent after missing about three of its reports, but never later than
-// kSilentMax_s, so a killed relay shows within 2 s (issue 4), and never sooner than kSilentMin_s
-// (DDS delivery jitter on a loaded 2-core machine).
-constexpr double kSilentMax_s = 1.9;
-constexpr double kSilentMin_s = 0.5;
-constexpr double kReportsMissed = 3.0;
-double silent_after_s(double interval_s) {
-  if (interval_s <= 0.0) return kSilentMax_s;
-  return std::clamp(kReportsMissed * interval_s, kSilentMin_s, kSilentMax_s);
-}
-
 class Latest {
  public:
   void stream(const StreamStats& s) {
@@ -66,18 +58,9 @@ class Latest {
   void station(const StationStats& s) {
     std::lock_guard lk(mu_);
     const auto now = SteadyClock::now();
-    auto it = stations_.find(s.station_id);
-    if (it == stations_.end()) {
-      last_new_station_ = now;
-      stations_[s.station_id] = {s, now, 0.0};
-      return;
-    }
-    // Smoothed interval between this station's reports (its --stats-period-s, as received).
-    const double dt = std::chrono::duration<double>(now - it->second.heard).count();
-    it->second.interval_s =
-        it->second.interval_s == 0.0 ? dt : 0.8 * it->second.interval_s + 0.2 * dt;
-    it->second.stats = s;
-    it->second.heard = now;
+    auto& st = stations_[s.station_id];
+    st.stats = s;
+    if (st.arrivals.heard(now)) last_new_station_ = now;
   }
   struct Snapshot {
     std::vector<StreamStats> streams;
@@ -90,8 +73,7 @@ class Latest {
     const auto now = SteadyClock::now();
     for (const auto& [id, s] : streams_) out.streams.push_back(s);
     for (const auto& [id, st] : stations_)
-      out.stations.push_back({st.stats, std::chrono::duration<double>(now - st.heard).count(),
-                              silent_after_s(st.interval_s)});
+      out.stations.push_back({st.stats, st.arrivals.age_s(now), st.arrivals.silent_after()});
     out.since_new_station_s = std::chrono::duration<double>(now - last_new_station_).count();
     return out;
   }
@@ -101,8 +83,7 @@ class Latest {
   std::map<uint32_t, StreamStats> streams_;
   struct Heard {
     StationStats stats;
-    SteadyClock::time_point heard;
-    double interval_s;  // 0 until two reports arrived
+    ReportArrivals arrivals;
   };
   std::map<uint32_t, Heard> stations_;
   SteadyClock::time_point last_new_station_ = SteadyClock::now();
@@ -144,6 +125,14 @@ void run(const MeasureOptions& o) {
       participant->reader<StationStats>(topics::kStationStats, topics::stats_qos());
   stream_reader.on_data([&](const StreamStats& s, const bus::SampleInfo&) { latest.stream(s); });
   station_reader.on_data([&](const StationStats& s, const bus::SampleInfo&) { latest.station(s); });
+  // The monitor's state, not served: the navigation line and the alerts under the table.
+  auto alerts = start_surface_monitor(
+      *participant, "", monitor_config_for(relay::default_scenario()), "ridanet measure");
+  auto monitor_lines = [&] {
+    const auto now = SteadyClock::now();
+    alerts->state().tick(now);
+    return render_monitor_lines(alerts->state().state_json(now));
+  };
 
   const bool tty = isatty(STDOUT_FILENO) == 1;
   const auto start = SteadyClock::now();
@@ -167,7 +156,7 @@ void run(const MeasureOptions& o) {
     if (!o.once && (now >= next_draw || silence_changed)) {
       silent_drawn = silent_now;
       if (now >= next_draw) next_draw += std::chrono::seconds(1);
-      const auto text = render_view(snap.streams, snap.stations, elapsed_s);
+      const auto text = render_view(snap.streams, snap.stations, elapsed_s) + monitor_lines();
       if (tty) std::cout << "\x1b[H\x1b[2J";
       std::cout << text << (tty ? "" : "\n") << std::flush;
     }
@@ -176,7 +165,7 @@ void run(const MeasureOptions& o) {
   const double elapsed_s = std::chrono::duration<double>(SteadyClock::now() - start).count();
   const auto snap = latest.snapshot();
   if (tty && !o.once) std::cout << "\x1b[H\x1b[2J";
-  std::cout << render_view(snap.streams, snap.stations, elapsed_s) << std::flush;
+  std::cout << render_view(snap.streams, snap.stations, elapsed_s) << monitor_lines() << std::flush;
   auto j = summary_json(snap.streams, snap.stations, elapsed_s);
   j["complete"] = complete(snap, o);
   j["dds"] = o.dds;

@@ -24,6 +24,8 @@
 #include "services/topics.hpp"
 #include "tools/ridanet/commands.hpp"
 #include "tools/ridanet/measure_view.hpp"
+#include "tools/ridanet/monitor_service.hpp"
+#include "tools/ridanet/monitor_terminal.hpp"
 #include "tools/ridanet/process_group.hpp"
 #include "tools/ridanet/scenario_options.hpp"
 #include "tools/ridanet/virtual_run.hpp"
@@ -56,6 +58,7 @@ struct UpOptions {
   bool fixed_routes = false;
   double guard_ms = 0.0;       // 0: ridanet-relay's default
   double ack_slack_ms = -1.0;  // < 0: ridanet-relay's default
+  std::string monitor;         // --monitor ADDR:PORT: serve ridanet monitor's page during the run
 };
 
 std::string self_dir() {
@@ -260,6 +263,10 @@ void run_up(UpOptions& o) {
   relay::write_scenario_file(s, scenario_file);
 
   if (o.air == "virtual") {
+    if (!o.monitor.empty()) {
+      fmt::print(stderr, "ridanet up: --monitor needs --air dds (the virtual air has no bus)\n");
+      throw Exit{2};
+    }
     run_up_virtual(o, s, budget, dir);
     return;
   }
@@ -276,6 +283,9 @@ void run_up(UpOptions& o) {
       o.dds == "mixed" ? bus::Vendor::cyclonedds : *bus::parse_vendor(o.dds);
   auto participant = bus::Participant::create(launcher_vendor, o.domain);
   Monitor monitor(*participant);
+  // ridanet monitor on the launcher's participant: the live view's nav and alert lines, and the
+  // web page on --monitor ADDR:PORT, for as long as the run lasts.
+  auto web = start_surface_monitor(*participant, o.monitor, monitor_config_for(s), "ridanet up");
   auto control = participant->writer<RunControl>(topics::kRunControl, topics::run_control_qos());
   const uint32_t run_id = static_cast<uint32_t>(getpid());
   RunControl rc;
@@ -419,8 +429,10 @@ void run_up(UpOptions& o) {
     }
     if (monotonic_ns() >= next_view) {
       if (!o.quiet) {
+        web->state().tick(steady_clock::now());
         const auto text = render_view(monitor.streams(), monitor.stations(),
-                                      static_cast<double>(clock.now()) * 1e-9);
+                                      static_cast<double>(clock.now()) * 1e-9) +
+                          render_monitor_lines(web->state().state_json(steady_clock::now()));
         fmt::print("{}{}\n", tty ? "\x1b[H\x1b[2J" : "", text);
         std::fflush(stdout);
       }
@@ -527,6 +539,8 @@ void add_up_command(CLI::App& app) {
                   "at real time, 0 slower); frames it releases are heard late by that much");
   cmd->add_flag("--force", o.force, "Run even if the link budget says the chain cannot connect");
   cmd->add_flag("--quiet", o.quiet, "No live view");
+  cmd->add_option("--monitor", o.monitor,
+                  "Serve ridanet monitor's page on ADDR:PORT during the run (e.g. 127.0.0.1:8080)");
   cmd->callback([] { run_up(o); });
 }
 
