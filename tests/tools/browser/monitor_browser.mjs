@@ -135,6 +135,10 @@ try {
   // The stand-in motor rejected command 2 after 3 s.
   await page.waitForSelector('#alerts li[data-kind="command_rejected"]', { timeout: 10000 });
   results.checks.rejected_command_alert = true;
+  // Survey stations (one a second from nav_publisher) drawn in plan and vertical section.
+  await page.waitForSelector("#traj-section polyline", { timeout: 10000 });
+  await page.waitForSelector("#traj-plan polyline", { timeout: 10000 });
+  results.checks.trajectory_drawn = true;
 
   const views = ["string", "stream", "nav", "trajectory", "alerts"];
   await page.waitForTimeout(1500);  // let the plots gather a little history for the pictures
@@ -204,6 +208,10 @@ try {
   browser = null;
   up.kill("SIGTERM");
   await up.exited;
+  // The string's own account of the run (written on SIGTERM too): fidelity with the pages open.
+  const summary = JSON.parse(fs.readFileSync(path.join(runDir, "summary.json"), "utf8"));
+  results.numbers.fidelity = summary.fidelity;
+  results.numbers.accounting = summary.accounting;
 } catch (e) {
   if (!process.exitCode) { console.error(`monitor_browser: FAIL: ${e.stack || e}`); process.exitCode = 1; }
 } finally {

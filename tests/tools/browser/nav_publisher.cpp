@@ -1,11 +1,13 @@
 // A stand-in navigator and motor for the monitor's browser test and benchmark, until the real
 // ones publish: surface/nav_state at --rate-hz with a known attitude (roll and pitch fixed,
 // azimuth ramping 1 deg/s, sigmas shrinking), modes cycling through the phases of an R-IDA run,
-// and surface/motor_status with one rejected command after --reject-after-s. Runs for
+// surface/motor_status with one rejected command after --reject-after-s, and a survey
+// station each second on surface/survey. Runs for
 // --duration seconds (or until SIGTERM). Prints nothing the test relies on.
 #include <signal.h>
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -63,6 +65,12 @@ int main(int argc, char** argv) {
   auto p = bus::Participant::create(bus::Vendor::cyclonedds, domain);
   auto nav = p->writer<NavState>(topics::kNavState, topics::nav_state_qos());
   auto motor = p->writer<MotorStatus>("surface/motor_status", topics::command_qos());
+  auto survey = p->writer<SurveyStation>(topics::kSurvey, topics::survey_qos());
+  // A build-and-hold well for the trajectory view: a station every 30 m, 3 deg/30 m build to
+  // 60 deg at azimuth 45 deg, positions by the balanced-tangential sums (close enough for a
+  // picture; the real navigator uses minimum curvature).
+  SurveyStation st{};
+  st.well_id = 1;
   const auto start = steady_clock::now();
   const auto period = duration_cast<steady_clock::duration>(duration<double>(1.0 / rate_hz));
   auto next = start;
@@ -98,6 +106,20 @@ int main(int argc, char** argv) {
         m.rejected_auth = 1;
       }
       motor.write(m);
+      st.md_m = 30.0 * st.station_index;
+      const double inc0 = st.inc_rad;
+      st.inc_rad = std::min(60.0, 3.0 * st.station_index) * kRadPerDeg;
+      st.azi_rad = 45.0 * kRadPerDeg;
+      if (st.station_index > 0) {
+        st.tvd_m += 15.0 * (std::cos(inc0) + std::cos(st.inc_rad));
+        const double h = 15.0 * (std::sin(inc0) + std::sin(st.inc_rad));
+        st.north_m += h * std::cos(st.azi_rad);
+        st.east_m += h * std::sin(st.azi_rad);
+      }
+      st.sigma_inc_rad = 0.1 * kRadPerDeg;
+      st.sigma_azi_rad = s.sigma_azimuth_rad;
+      survey.write(st);
+      ++st.station_index;
     }
     ++n;
     next += period;

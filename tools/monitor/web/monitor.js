@@ -44,7 +44,7 @@
     const opts = {
       title, width: plotWidth(id), height: 170,
       scales: { x: { time: false } },
-      axes: [{ label: "s" }, { label: yLabel, size: 60 }],
+      axes: [{ label: "s" }, { label: yLabel, size: 60, scale: series[0].scale || "y" }],
       series: [{ label: "t (s)" }].concat(series.map((s) => Object.assign({ width: 1.5 }, s))),
       legend: { live: true },
     };
@@ -126,11 +126,12 @@
     const maxIndex = stations[n - 1].index;
     // Surface (highest index) at the top, the BHA (station 0) at the bottom: the well as it is.
     const y = (idx) => top + (maxIndex - idx) * (H - top - bottom) / Math.max(1, maxIndex);
-    const x = 60;
+    const x = 78;
     svg.append(svgEl("rect", { x: x - 7, y: top - 8, width: 14, height: H - top - bottom + 16,
       rx: 4, fill: "#e3e7ec", stroke: "#b8bec8" }));
     for (const s of stations) {
-      if (s.next_hop === null || s.next_hop === undefined) continue;
+      // A lost station's last route is history, not a route.
+      if (s.next_hop === null || s.next_hop === undefined || !s.alive) continue;
       const y0 = y(s.index), y1 = y(s.next_hop);
       const skip = Math.abs(s.next_hop - s.index) > 1;
       const bend = skip ? 38 : 22;
