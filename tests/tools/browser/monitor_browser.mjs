@@ -32,7 +32,7 @@ if (!fs.existsSync(CHROMIUM))
   fail(`${CHROMIUM} is missing: install Debian's chromium (deploy/install-deps.sh does it)`);
 if (!fs.existsSync(path.join(MODULES, "playwright-core")))
   fail(`${MODULES}/playwright-core is missing: run deploy/install-deps.sh (npm ci in tools/monitor)`);
-const require = createRequire(path.join(MODULES, "x.js"));
+const require = createRequire(path.join(path.resolve(MODULES), "x.js"));
 const { chromium } = require("playwright-core");
 
 fs.rmSync(OUT, { recursive: true, force: true });
@@ -188,11 +188,15 @@ try {
     const one = await collect([page], 15);
     results.numbers.publish_to_dom_1_page_ms = { n: one.length, p50: pct(one, 50), p99: pct(one, 99) };
     const many = [page];
+    // One browser context per page: a browser opens at most 6 HTTP/1.1 connections to a host
+    // per profile, and each page holds one open for /events, so 20 tabs of one profile cannot
+    // all be live (20 engineers' browsers can).
     for (let i = 1; i < 20; i++) {
-      const p = await context.newPage();
+      const ctx = await browser.newContext({ viewport: { width: 1400, height: 1100 } });
+      const p = await ctx.newPage();
       p.on("pageerror", (e) => consoleErrors.push(String(e)));
-      await p.goto(BASE + "/");
-      await p.waitForSelector('#conn[data-connected="true"]', { timeout: 20000 });
+      await p.goto(BASE + "/", { timeout: 120000 });
+      await p.waitForSelector('#conn[data-connected="true"]', { timeout: 120000 });
       many.push(p);
     }
     const c0 = cpuTicks(up.pid), w0 = performance.now();

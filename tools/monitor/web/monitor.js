@@ -34,6 +34,9 @@
   let lastNavTime = null, lastStreamT = null;
   let plots = {};
   let dirty = false;
+  let lastPlotMs = 0;
+  const PLOT_EVERY_MS = 500;  // plots redraw at 2 Hz: values update at once, curves need not
+  let stringSig = "";
 
   // ---------------------------------------------------------------- plots
   function plotWidth(id) {
@@ -195,7 +198,11 @@
       row.children[1].className = s.alive ? "state-ok" : "state-lost";
     }
     for (const r of [...body.children]) if (!seen.has(r.dataset.station)) r.remove();
-    drawString(stations);
+    const sig = stations.map((x) => `${x.index}:${x.alive}:${x.next_hop}:${fmt(x.margin_db, 0)}`).join(",");
+    if (sig !== stringSig) {
+      stringSig = sig;
+      drawString(stations);
+    }
   }
 
   // ---------------------------------------------------------------- stream, nav, alerts
@@ -211,8 +218,14 @@
       ["latency max", fmt(s.latency_max_ms, 1) + " ms"], ["duplicates", s.duplicates],
       ["corrupt (caught)", s.corrupted_detected], ["undetected", s.undetected_corrupted],
       ["route changes", s.route_changes], ["backfill", "not published yet"]];
-    dl.replaceChildren();
-    for (const [k, v] of figures) dl.append(el("dt", {}, k), el("dd", { "data-stream": k }, String(v)));
+    if (dl.children.length !== 2 * figures.length) {
+      dl.replaceChildren();
+      for (const [k] of figures) dl.append(el("dt", {}, k), el("dd", { "data-stream": k }));
+    }
+    figures.forEach(([, v], i) => {
+      const dd = dl.children[2 * i + 1];
+      if (dd.textContent !== String(v)) dd.textContent = String(v);
+    });
   }
   function setField(name, text) {
     const e = document.querySelector(`[data-field="${name}"]`);
@@ -323,7 +336,12 @@
     }
     if (!dirty) {
       dirty = true;
-      requestAnimationFrame(() => { dirty = false; drawPlots(); });
+      const wait = Math.max(0, lastPlotMs + PLOT_EVERY_MS - performance.now());
+      setTimeout(() => requestAnimationFrame(() => {
+        dirty = false;
+        lastPlotMs = performance.now();
+        drawPlots();
+      }), wait);
     }
   }
   function connect() {
