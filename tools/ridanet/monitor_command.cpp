@@ -77,6 +77,11 @@ void run(const MonitorOptions& o) {
                o.dds);
     throw Exit{2};
   }
+  // Bad input is refused before anything joins the bus.
+  if (std::string error; !parse_listen_address(o.listen, error)) {
+    fmt::print(stderr, "ridanet monitor: --listen {}\n", error);
+    throw Exit{2};
+  }
   relay::Scenario scenario = relay::default_scenario();
   if (!o.scenario.empty()) {
     try {

@@ -128,6 +128,11 @@ bool MonitorServer::start(const ListenAddress& at, std::string& error) {
     res.set_header("Cache-Control", "no-store");
     res.set_content(state_.survey_json().dump(), "application/json");
   });
+  s.Get("/api/server", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(nlohmann::json{{"subscribers", subscribers_.load()}}.dump(),
+                    "application/json");
+  });
   s.Get("/api/plan", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(options_.plan.dump(), "application/json");
   });

@@ -2,6 +2,7 @@
 //   GET /             the page (assets embedded at build time: tools/monitor/, uPlot from npm)
 //   GET /api/state    the state as JSON (MonitorState::state_json: the fixed keys of issue 11)
 //   GET /api/history  plot histories; GET /api/survey  surveyed stations; GET /api/plan  plan
+//   GET /api/server   {subscribers: open SSE connections}
 //   GET /events       Server-Sent Events: the whole state as a snapshot on every change, at
 //                     most max_rate_hz per connection, and a comment every 10 s when idle
 // Every other method is refused (405): the monitor never changes anything.

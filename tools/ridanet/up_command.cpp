@@ -240,6 +240,10 @@ void run_up(UpOptions& o) {
     fmt::print(stderr, "ridanet up: --dds '{}': use cyclonedds, fastdds or mixed\n", o.dds);
     throw Exit{2};
   }
+  if (std::string error; !o.monitor.empty() && !parse_listen_address(o.monitor, error)) {
+    fmt::print(stderr, "ridanet up: --monitor {}\n", error);
+    throw Exit{2};
+  }
   const auto budget = relay::evaluate_chain(s, o.seed);
   if (!budget.connected) {
     for (const auto& h : budget.hops)

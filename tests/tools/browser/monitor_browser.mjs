@@ -79,9 +79,9 @@ let browser;
 try {
   const runDir = path.join(OUT, "run");
   const up = start("up", [path.join(BIN, "ridanet"), "up", "--stations", "5", "--spacing-m", "27.42",
-    "--pipe-id-mm", "108.6", "--rate-hz", "5", "--duration", BENCH ? "150" : "60",
+    "--pipe-id-mm", "108.6", "--rate-hz", "5", "--duration", BENCH ? "900" : "60",
     "--run-dir", runDir, "--quiet", "--monitor", `127.0.0.1:${PORT}`]);
-  start("nav_publisher", [PUBLISHER, "--rate-hz", "10", "--duration", BENCH ? "150" : "60",
+  start("nav_publisher", [PUBLISHER, "--rate-hz", "10", "--duration", BENCH ? "900" : "60",
     "--reject-after-s", "3"]);
 
   // The fixed interface of /api/state, once every station, the stream and the navigator report.
@@ -185,22 +185,33 @@ try {
       const f = fs.readFileSync(`/proc/${pid}/stat`, "utf8").split(") ")[1].split(" ");
       return Number(f[11]) + Number(f[12]);  // utime + stime
     };
+    const c1 = cpuTicks(up.pid), w1 = performance.now();
     const one = await collect([page], 15);
+    results.numbers.launcher_and_monitor_cpu_1_page = (cpuTicks(up.pid) - c1) / 100 / ((performance.now() - w1) / 1000);
     results.numbers.publish_to_dom_1_page_ms = { n: one.length, p50: pct(one, 50), p99: pct(one, 99) };
     const many = [page];
-    // One browser context per page: a browser opens at most 6 HTTP/1.1 connections to a host
-    // per profile, and each page holds one open for /events, so 20 tabs of one profile cannot
-    // all be live (20 engineers' browsers can).
-    for (let i = 1; i < 20; i++) {
-      const ctx = await browser.newContext({ viewport: { width: 1400, height: 1100 } });
-      const p = await ctx.newPage();
-      p.on("pageerror", (e) => consoleErrors.push(String(e)));
-      await p.goto(BASE + "/", { timeout: 120000 });
-      await p.waitForSelector('#conn[data-connected="true"]', { timeout: 120000 });
-      many.push(p);
+    if (args["bench-subscribers"] === "curl") {
+      // 19 more subscribers as plain SSE clients (curl), the measuring page the 20th: the
+      // monitor's fan-out cost without 19 browsers rendering on the same 2 cores.
+      for (let i = 1; i < 20; i++) start(`curl-${i}`, ["curl", "-s", "-N", "-o", "/dev/null", `${BASE}/events`]);
+      await until("20 SSE subscribers", async () =>
+        (await (await fetch(`${BASE}/api/server`)).json()).subscribers >= 20, 20000);
+    } else {
+      // One browser context per page: a browser opens at most 6 HTTP/1.1 connections to a host
+      // per profile, and each page holds one open for /events, so 20 tabs of one profile cannot
+      // all be live (20 engineers' browsers can).
+      for (let i = 1; i < 20; i++) {
+        const ctx = await browser.newContext({ viewport: { width: 1400, height: 1100 } });
+        const p = await ctx.newPage();
+        p.on("pageerror", (e) => consoleErrors.push(String(e)));
+        await p.goto(BASE + "/", { timeout: 120000 });
+        await p.waitForSelector('#conn[data-connected="true"]', { timeout: 120000 });
+        many.push(p);
+      }
     }
     const c0 = cpuTicks(up.pid), w0 = performance.now();
     const ages = await collect(many, 20);
+    results.numbers.bench_subscribers = args["bench-subscribers"] === "curl" ? "1 page + 19 curl" : "20 pages";
     const cpu = (cpuTicks(up.pid) - c0) / 100 / ((performance.now() - w0) / 1000);
     results.numbers.publish_to_dom_20_pages_ms = { n: ages.length, p50: pct(ages, 50), p99: pct(ages, 99) };
     results.numbers.launcher_and_monitor_cpu_20_pages = cpu;  // share of one core
