@@ -22,5 +22,6 @@ void add_up_command(CLI::App& app);
 void add_command_command(CLI::App& app);
 void add_verify_command(CLI::App& app);
 void add_throughput_command(CLI::App& app);
+void add_monitor_command(CLI::App& app);
 
 }  // namespace ridanet::cli

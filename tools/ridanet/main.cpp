@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   ridanet::cli::add_doctor_command(app);
   ridanet::cli::add_up_command(app);
   ridanet::cli::add_command_command(app);
+  ridanet::cli::add_monitor_command(app);
   ridanet::cli::add_measure_command(app);
   ridanet::cli::add_sweep_command(app);
 #endif

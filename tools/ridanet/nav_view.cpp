@@ -7,24 +7,6 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 }
 
-std::string nav_mode_name(NavMode m) {
-  switch (m) {
-    case NavMode::NAV_IDLE:
-      return "IDLE";
-    case NavMode::NAV_ALIGNING:
-      return "ALIGNING";
-    case NavMode::NAV_NAVIGATING:
-      return "NAVIGATING";
-    case NavMode::NAV_ZUPT:
-      return "ZUPT";
-    case NavMode::NAV_RIDA:
-      return "RIDA";
-    case NavMode::NAV_OUTAGE:
-      return "OUTAGE";
-  }
-  return "?";
-}
-
 std::string motor_verdict_name(MotorVerdict v) {
   switch (v) {
     case MotorVerdict::VERDICT_NONE:
@@ -39,17 +21,6 @@ std::string motor_verdict_name(MotorVerdict v) {
       return "rejected (range)";
   }
   return "?";
-}
-
-std::string render_nav_line(const std::optional<NavState>& nav) {
-  if (!nav) return "nav      waiting for surface/nav_state";
-  const auto& n = *nav;
-  return fmt::format(
-      "nav      {:<10} roll {:7.3f} ± {:5.3f}°  pitch {:7.3f} ± {:5.3f}°  azimuth {:7.2f} ± "
-      "{:5.2f}°  t {:.1f} s",
-      nav_mode_name(n.mode), n.roll_rad / kDeg, n.sigma_roll_rad / kDeg, n.pitch_rad / kDeg,
-      n.sigma_pitch_rad / kDeg, n.azimuth_rad / kDeg, n.sigma_azimuth_rad / kDeg,
-      static_cast<double>(n.time_ns) * 1e-9);
 }
 
 std::string render_survey_line(const std::vector<SurveyStation>& surveys) {

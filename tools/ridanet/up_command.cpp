@@ -28,6 +28,8 @@
 #include "services/kit/stop_signals.hpp"
 #include "tools/ridanet/commands.hpp"
 #include "tools/ridanet/measure_view.hpp"
+#include "tools/ridanet/monitor_service.hpp"
+#include "tools/ridanet/monitor_terminal.hpp"
 #include "tools/ridanet/nav_view.hpp"
 #include "tools/ridanet/process_group.hpp"
 #include "tools/ridanet/run_summary.hpp"
@@ -70,6 +72,7 @@ struct UpOptions {
   double rida_after_s = 40.0;
   double rida_duration_s = 60.0;
   bool no_rotation = false;
+  std::string monitor;  // --monitor ADDR:PORT: serve ridanet monitor's page during the run
 };
 
 std::string self_dir() {
@@ -176,6 +179,14 @@ Plan plan_run(UpOptions& o) {
   }
   if (o.dds != "mixed" && !bus::parse_vendor(o.dds)) {
     fmt::print(stderr, "ridanet up: --dds '{}': use cyclonedds, fastdds or mixed\n", o.dds);
+    throw Exit{2};
+  }
+  if (std::string error; !o.monitor.empty() && !parse_listen_address(o.monitor, error)) {
+    fmt::print(stderr, "ridanet up: --monitor {}\n", error);
+    throw Exit{2};
+  }
+  if (!o.monitor.empty() && o.air == "virtual") {
+    fmt::print(stderr, "ridanet up: --monitor needs --air dds (the virtual air has no bus)\n");
     throw Exit{2};
   }
   pl.duration_s = o.duration_s.value_or(o.source == "capsule" ? 120.0 : 30.0);
@@ -292,14 +303,16 @@ double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessG
   throw Exit{1};
 }
 
-std::string live_text(RunWatch& watch, double elapsed_s, bool capsule) {
-  std::string text = render_view(watch.stream_list(), watch.station_views(), elapsed_s);
+// The per-hop table, the monitor's navigation and alert lines, and the motor and survey lines.
+std::string live_text(RunWatch& watch, SurfaceMonitor& web, double elapsed_s, bool capsule) {
+  const auto now = steady_clock::now();
+  web.state().tick(now);
+  std::string text = render_view(watch.stream_list(), watch.station_views(), elapsed_s) + "\n" +
+                     render_monitor_lines(web.state().state_json(now));
   if (!capsule) return text;
-  std::optional<NavState> nav;
-  if (auto v = watch.nav.samples(); !v.empty()) nav = v.front();
   std::optional<MotorStatus> motor;
   if (auto v = watch.motor_at_surface.samples(); !v.empty()) motor = v.front();
-  text += "\n" + render_nav_line(nav) + "\n" + render_motor_line(motor);
+  text += render_motor_line(motor);
   if (auto line = render_survey_line(watch.surveys()); !line.empty()) text += "\n" + line;
   return text;
 }
@@ -319,6 +332,10 @@ void run_up(UpOptions& o) {
       o.dds == "mixed" ? bus::Vendor::cyclonedds : *bus::parse_vendor(o.dds);
   auto participant = bus::Participant::create(launcher_vendor, o.domain);
   RunWatch watch(*participant);
+  // ridanet monitor on the launcher's participant: the live view's nav and alert lines, and the
+  // web page on --monitor ADDR:PORT, for as long as the run lasts.
+  auto web =
+      start_surface_monitor(*participant, o.monitor, monitor_config_for(pl.scenario), "ridanet up");
   auto control = kit::open_writer(*participant, topics::run_control);
   const auto run_id = static_cast<uint32_t>(getpid());
   RunControl rc;
@@ -362,7 +379,7 @@ void run_up(UpOptions& o) {
     if (monotonic_ns() >= next_view) {
       if (!o.quiet) {
         fmt::print("{}{}\n", tty ? "\x1b[H\x1b[2J" : "",
-                   live_text(watch, static_cast<double>(clock.now()) * 1e-9, capsule));
+                   live_text(watch, *web, static_cast<double>(clock.now()) * 1e-9, capsule));
         std::fflush(stdout);
       }
       next_view += 1'000'000'000;
@@ -421,7 +438,7 @@ void run_up(UpOptions& o) {
   const std::string summary_path = o.summary.empty() ? (pl.dir / "summary.json").string() : o.summary;
   write_summary(o, pl.dir, j);
   if (!o.quiet) {
-    fmt::print("{}\n", live_text(watch, static_cast<double>(stop_model) * 1e-9, capsule));
+    fmt::print("{}\n", live_text(watch, *web, static_cast<double>(stop_model) * 1e-9, capsule));
     fmt::print(stderr, "ridanet up: summary in {}\n", summary_path);
   }
   if (!final_ok) {
@@ -498,6 +515,8 @@ void add_up_command(CLI::App& app) {
                   "at real time, 0 slower); frames it releases are heard late by that much");
   cmd->add_flag("--force", o.force, "Run even if the link budget says the chain cannot connect");
   cmd->add_flag("--quiet", o.quiet, "No live view");
+  cmd->add_option("--monitor", o.monitor,
+                  "Serve ridanet monitor's page on ADDR:PORT during the run (e.g. 127.0.0.1:8080)");
   cmd->callback([] { run_up(o); });
 }
 
