@@ -34,11 +34,22 @@ void ErrorStateFilter::accumulate(const Eigen::Matrix3d& c_nb, const Eigen::Vect
 
 void ErrorStateFilter::predict(const Eigen::Vector3d& w_in, const Eigen::Vector3d& coriolis) {
   if (window_s_ <= 0.0) return;
+  predict_about(w_in, coriolis, sum_f_ned_ / window_s_);
+}
+
+void ErrorStateFilter::predict(const Eigen::Vector3d& w_in, const Eigen::Vector3d& coriolis,
+                               const Eigen::Vector3d& f_ned_linearization) {
+  if (window_s_ <= 0.0) return;
+  predict_about(w_in, coriolis, f_ned_linearization);
+}
+
+void ErrorStateFilter::predict_about(const Eigen::Vector3d& w_in, const Eigen::Vector3d& coriolis,
+                                     const Eigen::Vector3d& f_ned) {
   const double t = window_s_;
   const Eigen::Matrix3d c = sum_c_nb_ / t;
   StateMatrix f = StateMatrix::Zero();
   f.block<3, 3>(kVelocity, kVelocity) = -skew(coriolis);
-  f.block<3, 3>(kVelocity, kAttitude) = -skew(sum_f_ned_ / t);
+  f.block<3, 3>(kVelocity, kAttitude) = -skew(f_ned);
   f.block<3, 3>(kVelocity, kAccelBias) = c;
   f.block<3, 3>(kAttitude, kAttitude) = -skew(w_in);
   f.block<3, 3>(kAttitude, kGyroBias) = c;
@@ -92,6 +103,10 @@ void ErrorStateFilter::predict_with(const StateMatrix& phi, const StateMatrix& q
 
 void ErrorStateFilter::add_process_noise(int index, double variance) {
   p_(index, index) += variance;
+}
+
+void ErrorStateFilter::add_process_noise(int index, const Eigen::Matrix3d& covariance) {
+  p_.block<3, 3>(index, index) += 0.5 * (covariance + covariance.transpose());
 }
 
 template <int M>

@@ -34,6 +34,10 @@ struct FilterNoise {
   // (a 1 deg tilt leaks g (1 - cos 1 deg) = 1.5 mm/s^2 into the vertical accelerometer).
   double gyro_bias_rw_radps_per_sqrt_s = 0.0;
   double accel_bias_rw_mps2_per_sqrt_s = 0.0;
+  // Gyro misalignment / non-orthogonality, 1 sigma per term (rad). The filter has no states for
+  // it; a change of spin rate dw makes the x/y gyros' effective bias jump by M dw (1 mrad at
+  // 281.25 deg/s is 1000 deg/h), which the navigator adds as bias uncertainty at the change.
+  double gyro_cross_axis_sigma_rad = 0.0;
 };
 
 // Initial 1-sigma of each state. Defaults: thesis Table 2.1 (velocity 0.2 m/s, pitch/roll 1 deg,
@@ -68,10 +72,23 @@ class ErrorStateFilter {
   // No-op on an empty window.
   void predict(const Eigen::Vector3d& w_in_ned_radps,
                const Eigen::Vector3d& coriolis_rate_ned_radps);
+  // The same, with the velocity-attitude coupling -[f^n x] linearized about a known specific
+  // force instead of the window's estimated one. At a stop the tool is known to be at rest, so
+  // f^n = -g^n exactly; the estimated f^n carries the uncompensated accelerometer bias C_nb db_a
+  // (30 mg on a Memsense, rotating with the capsule), whose horizontal part couples the azimuth
+  // error into velocity and lets ZUPTs "observe" a heading nothing measures (the EKF
+  // linearization-point inconsistency of Huang, Mourikis & Roumeliotis, IJRR 29(5) 2010, which
+  // first-estimate Jacobians fix by evaluating F at a point that keeps the unobservable
+  // direction unobservable). Here that point is the physically known one.
+  void predict(const Eigen::Vector3d& w_in_ned_radps,
+               const Eigen::Vector3d& coriolis_rate_ned_radps,
+               const Eigen::Vector3d& f_ned_linearization_mps2);
   // Generic predict step x = Phi x, P = Phi P Phi^T + Qd.
   void predict_with(const StateMatrix& phi, const StateMatrix& qd);
   // Extra uncertainty (e.g. for an interval the sensor stream did not cover).
   void add_process_noise(int index, double variance);
+  // The same for a 3-vector block starting at index (a full covariance, e.g. along one axis).
+  void add_process_noise(int index, const Eigen::Matrix3d& covariance);
 
   // --- measurement update ------------------------------------------------------------------
   // innovation y = z - h(x_nominal) (a difference of measured and predicted), so that
@@ -90,6 +107,8 @@ class ErrorStateFilter {
   bool covariance_healthy() const;
 
  private:
+  void predict_about(const Eigen::Vector3d& w_in, const Eigen::Vector3d& coriolis,
+                     const Eigen::Vector3d& f_ned);
   FilterNoise noise_;
   StateVector x_ = StateVector::Zero();
   StateMatrix p_ = StateMatrix::Zero();

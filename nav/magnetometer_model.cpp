@@ -57,7 +57,7 @@ MagnetometerModel::MagnetometerModel(const MagnetometerParams& params,
         "magnetometer_model: MagnetometerParams.noise_ut and .lsb_ut must be >= 0");
   }
   if (!params.soft_iron.allFinite() || !params.hard_iron_ut.allFinite() ||
-      !field_ned_ut.allFinite()) {
+      !std::isfinite(params.axial_interference_ut) || !field_ned_ut.allFinite()) {
     throw std::invalid_argument(
         "magnetometer_model: soft_iron, hard_iron_ut and the field must be finite");
   }
@@ -66,6 +66,7 @@ MagnetometerModel::MagnetometerModel(const MagnetometerParams& params,
 Eigen::Vector3d MagnetometerModel::measure(const Eigen::Matrix3d& dcm_nb) {
   Eigen::Vector3d m =
       params_.soft_iron * (dcm_nb.transpose() * field_ned_ut_) + params_.hard_iron_ut;
+  m.z() += params_.axial_interference_ut;
   for (int i = 0; i < 3; ++i) {
     if (params_.noise_ut > 0.0) m[i] += params_.noise_ut * normal_(rng_);
     m[i] = quantise(m[i], params_.lsb_ut);

@@ -1,7 +1,12 @@
 // Magnetometer: the Earth's field in NED, turned into the body frame and distorted by hard
 // iron (a constant offset from magnetised parts) and soft iron (a matrix from induced fields):
 //
-//   m = Q_lsb( S_soft · C_bn · B^n + b_hard + n ),   n ~ N(0, sigma²) per axis
+//   m = Q_lsb( S_soft · C_bn · B^n + b_hard + e_z b_axial + n ),   n ~ N(0, sigma²) per axis
+//
+// b_axial is the drill string's axial magnetic interference: magnetised steel above and below
+// the non-magnetic collar adds a field along the tool axis (body z, the capsule's spin axis).
+// It is a body-fixed offset like the z hard iron, and like it does not cancel under rotation
+// about z; in a tilted well its azimuth error grows with sin I sin A (ISCWSA MWD model, AMIL).
 //
 // B^n comes from a given NED vector, from total intensity / declination / inclination, or from
 // a tilted centred dipole (IGRF-13 degree-1 coefficients, epoch 2020.0). The dipole is a rough
@@ -43,8 +48,9 @@ Eigen::Vector3d field_ned_from_declination_inclination(double total_ut, double d
 struct MagnetometerParams {
   Eigen::Vector3d hard_iron_ut = Eigen::Vector3d::Zero();
   Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();
-  double noise_ut = 0.0;  // 1 sigma per sample and axis
-  double lsb_ut = 0.0;    // output resolution, 0 = none
+  double axial_interference_ut = 0.0;  // along body z (the tool axis)
+  double noise_ut = 0.0;               // 1 sigma per sample and axis
+  double lsb_ut = 0.0;                 // output resolution, 0 = none
 };
 
 class MagnetometerModel {

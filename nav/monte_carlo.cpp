@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
 #include "nav/attitude.hpp"
+#include "nav/earth.hpp"
 #include "nav/imu_simulator.hpp"
+#include "nav/thesis_replica.hpp"
 
 namespace ridanet::nav {
 namespace {
@@ -30,6 +33,11 @@ void summarise(MethodSummary& s) {
   s.std_error_deg = n > 1 ? std::sqrt(std::max(0.0, (sum_sq - n * mean * mean) / (n - 1))) : 0.0;
   s.mean_sigma_deg = sum_sigma / n;
   s.mean_nees_azimuth = sum_nees / n;
+  double t = 0.0;
+  for (const double v : s.thesis_metric_runs_deg) t += v;
+  s.thesis_metric_deg = s.thesis_metric_runs_deg.empty()
+                            ? 0.0
+                            : t / static_cast<double>(s.thesis_metric_runs_deg.size());
 }
 
 }  // namespace
@@ -53,6 +61,7 @@ FilterNoise filter_noise_for(const ImuErrorParams& e, double dt) {
   n.accel_vrw_mps_per_sqrt_s = white(e.accel);
   n.gyro_bias_rw_radps_per_sqrt_s = walk(e.gyro);
   n.accel_bias_rw_mps2_per_sqrt_s = walk(e.accel);
+  n.gyro_cross_axis_sigma_rad = e.gyro.misalignment_sigma_rad;
   return n;
 }
 
@@ -66,14 +75,51 @@ InitialSigma initial_sigma_for(const ImuErrorParams& e, double azimuth_sigma_rad
                      t.bias.squaredNorm() / 3.0);
   };
   s.gyro_bias_radps = std::max(s.gyro_bias_radps, bias(e.gyro));
-  s.accel_bias_mps2 = std::max(s.accel_bias_mps2, bias(e.accel));
+  // At rest the accelerometers read gravity through their scale factor (z) and misalignment
+  // (x/y): an effective bias of up to g max(scale, misalignment) the filter must allow for.
+  const double g_cross = units::kStandardGravity_mps2 *
+                         std::max(e.accel.misalignment_sigma_rad, e.accel.scale_factor_sigma);
+  s.accel_bias_mps2 = std::max(s.accel_bias_mps2, std::hypot(bias(e.accel), g_cross));
   s.gyro_scale_z = std::max(
       s.gyro_scale_z, std::hypot(e.gyro.scale_factor_sigma, std::abs(e.gyro.scale_factor.z())));
   return s;
 }
 
+double gyrocompass_azimuth_bound_rad(double arw, double lat, double stop_s) {
+  return arw / (earth::kRotationRate_radps * std::cos(lat) * std::sqrt(stop_s));
+}
+
+double combine_with_prior_rad(double bound, double prior) {
+  return 1.0 / std::sqrt(1.0 / (prior * prior) + 1.0 / (bound * bound));
+}
+
+namespace {
+
+// The sensor error each bias state stands for at this instant: turn-on bias, the Gauss-Markov
+// drift where the filter models it as a bias (tau >= kFoldCorrelationTime_s; shorter drifts
+// are in its white noise), and what scale factor and misalignment make of the current input
+// (the filter has no states for them, except the spin-axis gyro's scale factor).
+Eigen::Vector3d effective_bias(const RealisedTriadErrors& r, const Eigen::Vector3d& drift,
+                               const TriadErrorParams& p, const Eigen::Vector3d& input) {
+  Eigen::Vector3d b = r.bias + r.scale_misalignment * input;
+  if (p.gauss_markov_sigma > 0.0 && p.gauss_markov_correlation_time_s >= kFoldCorrelationTime_s) {
+    b += drift;
+  }
+  return b;
+}
+
+// NED -> the thesis listing's ENU "l" frame.
+Eigen::Matrix3d enu_from_ned() {
+  Eigen::Matrix3d t;
+  t << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+  return t;
+}
+
+}  // namespace
+
 MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
   if (mc.runs < 1) throw std::invalid_argument("monte carlo: runs must be >= 1");
+  if (!(mc.rotate_s > 0.0)) throw std::invalid_argument("monte carlo: rotate_s must be > 0");
   MonteCarloResult out;
   out.imu = mc.preset.name;
   out.runs = mc.runs;
@@ -92,14 +138,29 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
   base.noise = filter_noise_for(params, dt);
   base.sigma0 = initial_sigma_for(params, mc.initial_azimuth_sigma_deg * kDegToRad);
   base.nominal_dt_s = dt;
+  base.linearize_at_rest = mc.linearize_at_rest;
+
+  out.gyro_arw_rad_per_sqrt_s = base.noise.gyro_arw_rad_per_sqrt_s;
+  const double bound =
+      gyrocompass_azimuth_bound_rad(base.noise.gyro_arw_rad_per_sqrt_s, base.lat_rad, mc.rotate_s);
+  out.azimuth_bound_deg = bound * kRadToDeg;
+  out.azimuth_bound_with_prior_deg =
+      combine_with_prior_rad(bound, base.sigma0.azimuth_rad) * kRadToDeg;
+  out.nees_band = nees_band_95(mc.runs);
+
+  // The listing's loop starts at sample (2 * 60 + 1) * 150 (1-based), i.e. 1 s into the stop.
+  const auto replica_start =
+      static_cast<std::size_t>(std::llround((mc.static_s + 1.0) * kThesisSampleRate_hz) - 1);
 
   std::mt19937_64 heading_rng(derive_seed(mc.seed, 0xA21D));
   std::normal_distribution<double> n01;
   for (int run = 0; run < mc.runs; ++run) {
     const std::uint64_t seed = derive_seed(mc.seed, static_cast<std::uint64_t>(run) + 1);
     const double heading_error_rad = mc.initial_azimuth_sigma_deg * kDegToRad * n01(heading_rng);
+    const bool replica = run < mc.thesis_metric_runs;
     for (const AidingMethod method : {AidingMethod::kRida, AidingMethod::kZupt}) {
       ImuSimulationConfig sim = thesis_experiment_config(mc.preset, seed);
+      sim.errors = params;
       sim.table.azimuth_rad = mc.azimuth_deg * kDegToRad;
       if (method == AidingMethod::kRida) {
         sim.profile = {ProfileSegment::hold(mc.static_s),
@@ -110,24 +171,118 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
       NavigatorConfig cfg = base;
       cfg.method = method;
       cfg.initial_azimuth_rad = mc.azimuth_deg * kDegToRad + heading_error_rad;
+      const bool with_mag = mc.magnetometer_heading && method == AidingMethod::kRida;
+      if (with_mag) {
+        MagnetometerConfig& mag = *sim.magnetometer;
+        std::mt19937_64 mag_rng(derive_seed(seed, 0x3A6));
+        std::normal_distribution<double> mag_n;  // own distribution: keeps the heading draws paired
+        // The capsule's magnetometer. Raw x/y hard iron of the capsule electronics (assumed
+        // 2 uT 1 sigma: it cancels under rotation, its size does not enter the result); the
+        // residuals that do not cancel at the ISCWSA MWD model's 1 sigma (nav/magnetic_survey.hpp).
+        const SurveySensorSigma iscwsa;
+        constexpr double kRawHardIron_ut = 2.0;
+        mag.params.hard_iron_ut =
+            Eigen::Vector3d(kRawHardIron_ut * mag_n(mag_rng), kRawHardIron_ut * mag_n(mag_rng),
+                            iscwsa.bias_ut * mag_n(mag_rng));
+        Eigen::Matrix3d soft = Eigen::Matrix3d::Identity();
+        for (int i = 0; i < 3; ++i) soft(i, i) += iscwsa.scale * mag_n(mag_rng);
+        for (int i = 0; i < 3; ++i) {
+          for (int j = i + 1; j < 3; ++j) soft(i, j) = soft(j, i) = iscwsa.scale * mag_n(mag_rng);
+        }
+        mag.params.soft_iron = soft;
+        mag.params.axial_interference_ut = iscwsa.axial_ut * mag_n(mag_rng);
+        // The thesis gives no Memsense magnetometer noise: the ADIS16488A's stands in.
+        if (!(mag.params.noise_ut > 0.0)) {
+          const ImuPreset adis = adis16488a_preset();
+          mag.params.noise_ut = adis.mag_noise_ut;
+          mag.params.lsb_ut = adis.mag_lsb_ut;
+        }
+        const FieldElements truth = field_elements(mag.field_ned_ut);
+        MagnetometerAiding aid;
+        aid.reference.sigma =
+            reference_sigma(mc.mag_reference, truth.total_ut * std::cos(truth.dip_rad));
+        aid.reference.field.total_ut =
+            truth.total_ut + aid.reference.sigma.total_ut * mag_n(mag_rng);
+        aid.reference.field.dip_rad = truth.dip_rad + aid.reference.sigma.dip_rad * mag_n(mag_rng);
+        aid.reference.field.declination_rad =
+            truth.declination_rad + aid.reference.sigma.declination_rad * mag_n(mag_rng);
+        aid.sensor.noise_ut = mag.params.noise_ut;
+        aid.survey_s = std::max(2.0, std::min(60.0, mc.rotate_s - 20.0));
+        cfg.magnetometer = aid;
+        out.mag_declination_sigma_deg = aid.reference.sigma.declination_rad * kRadToDeg;
+      }
       Navigator nav(cfg);
       ImuSimulator simulator(sim);
       TableTruth last;
+      std::optional<ThesisReplica> thesis;
+      ThesisReplicaConfig tc;
+      tc.latitude_rad = base.lat_rad;
+      tc.sample_rate_hz = kThesisSampleRate_hz;
+      tc.outage_s = mc.outage.end_s - mc.outage.start_s;
+      tc.seed = derive_seed(seed, method == AidingMethod::kRida ? 0x7E51 : 0x7E52);
       while (!simulator.done()) {
+        const std::size_t index = simulator.next_index();
         const ImuSimulationStep step = simulator.next();
         nav.push(step.measurement, step.encoder.angle_rad);
         last = step.truth;
+        if (replica && index >= replica_start && nav.aligned()) {
+          if (!thesis) {
+            thesis.emplace(tc, enu_from_ned() * nav.state().q_nb.toRotationMatrix());
+          }
+          thesis->step(step.measurement.accel_mps2 / units::kStandardGravity_mps2,
+                       step.truth.angle_rad);
+        }
       }
       const NavOutput o = nav.output();
       const double err = wrap_pi(o.attitude.azimuth_rad - euler_from_dcm(last.dcm_nb).azimuth_rad);
       MethodSummary& s = method == AidingMethod::kRida ? out.rida : out.zupt;
       s.azimuth_error_deg.push_back(err * kRadToDeg);
       s.azimuth_sigma_deg.push_back(o.attitude_sigma_rad.z() * kRadToDeg);
+      if (thesis) s.thesis_metric_runs_deg.push_back(thesis->azimuth_state_deg());
+      if (with_mag && nav.last_survey()) {
+        const MagneticSurveyResult& sv = *nav.last_survey();
+        ++out.mag_surveys;
+        out.mag_surveys_applied += sv.applied ? 1 : 0;
+        out.mag_surveys_failed_qc += sv.quality.passed() ? 0 : 1;
+        out.mag_heading_sigma_deg += sv.heading.sigma_rad * kRadToDeg;
+        out.mag_tilt_share_deg +=
+            std::abs(sv.heading.h_attitude.x()) * o.attitude_sigma_rad.x() * kRadToDeg;
+      }
+
+      // Full error state against truth (estimate - truth for v and eps; truth - estimate for
+      // the sensor errors, the sign the filter's states carry).
+      const ImuErrorModel& em = simulator.error_model();
+      StateVector e = StateVector::Zero();
+      e.segment<3>(kVelocity) = o.vel_ned_mps;
+      const Eigen::Quaterniond q_est = nav.state().q_nb;
+      e.segment<3>(kAttitude) = rotvec_from_quat(q_est * last.q_nb.conjugate());
+      e.segment<3>(kAccelBias) =
+          effective_bias(em.accel_errors(), em.accel_drift(), params.accel, last.accel_mps2) -
+          o.accel_bias_mps2;
+      Eigen::Vector3d gyro_eff =
+          effective_bias(em.gyro_errors(), em.gyro_drift(), params.gyro, last.gyro_radps);
+      const double scale_z = em.gyro_errors().scale_misalignment(2, 2);
+      gyro_eff.z() -= scale_z * last.gyro_radps.z();  // carried by the scale-factor state
+      e.segment<3>(kGyroBias) = gyro_eff - o.gyro_bias_radps;
+      e(kGyroScaleZ) = scale_z - o.gyro_scale_z;
+      if (nav.encoder_reference().established()) {
+        const Eigen::Quaterniond q_h_true =
+            last.q_nb *
+            Eigen::Quaterniond(Eigen::AngleAxisd(-last.angle_rad, Eigen::Vector3d::UnitZ()));
+        const Eigen::Vector3d u = q_est.toRotationMatrix().col(2);
+        e(kSpinReference) = u.dot(
+            rotvec_from_quat(nav.encoder_reference().reference_q_nh() * q_h_true.conjugate()));
+      }
+      s.nees.add(e - nav.filter().x(), nav.filter().p());
     }
     if (mc.progress) mc.progress(run + 1, mc.runs);
   }
   summarise(out.rida);
   summarise(out.zupt);
+  if (out.mag_surveys > 0) {
+    out.mag_heading_sigma_deg /= out.mag_surveys;
+    out.mag_tilt_share_deg /= out.mag_surveys;
+  }
   return out;
 }
 

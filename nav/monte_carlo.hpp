@@ -14,9 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "nav/consistency.hpp"
 #include "nav/error_state_filter.hpp"
 #include "nav/imu_error_model.hpp"
 #include "nav/imu_preset.hpp"
+#include "nav/magnetic_reference.hpp"
 #include "nav/navigator.hpp"
 
 namespace ridanet::nav {
@@ -40,6 +42,17 @@ struct MonteCarloConfig {
   double rotate_s = 120.0;
   TimeInterval outage{120.0, 135.0};
   double update_interval_s = 0.1;
+  // Linearize the filter about the known specific force at rest (the consistency fix); false
+  // reproduces the earlier, inconsistent filter for comparison.
+  bool linearize_at_rest = true;
+  // R-IDA + magnetometer survey (ZUPT stays gyro-only: at rest the hard iron cannot be told
+  // from the field). The true field is the lab field of thesis_experiment_config; the
+  // navigator's reference is the truth plus an error drawn from the model's uncertainty.
+  bool magnetometer_heading = false;
+  MagneticReferenceModel mag_reference = MagneticReferenceModel::kWmm;
+  // Runs (the first ones) that also feed the thesis' filter replica (nav/thesis_replica.hpp);
+  // the thesis used 30. 0: none.
+  int thesis_metric_runs = 30;
   // Called after each run with (runs done, runs total).
   std::function<void(int, int)> progress;
 };
@@ -52,7 +65,20 @@ struct MethodSummary {
   double std_error_deg = 0.0;      // sample standard deviation over runs
   double mean_sigma_deg = 0.0;     // mean filter 1 sigma
   double mean_nees_azimuth = 0.0;  // mean of (error / sigma)^2, ~1 when consistent
+  // Every state's mean e_i^2 / P_ii against truth (biases: the effective error the sensor
+  // realised, see monte_carlo.cpp), and the pooled mean NEES.
+  PerStateNees nees;
+  // Mean over the replica runs of the thesis filter's own azimuth state at the end (its metric).
+  double thesis_metric_deg = 0.0;
+  std::vector<double> thesis_metric_runs_deg;
 };
+
+// Gyrocompassing bound (Cramer-Rao, white rate noise only) on the azimuth after a stop of T s
+// with nothing but the Earth rate to see azimuth by: sigma >= N / (W cos L sqrt(T)). N is the
+// filter's effective angle random walk (rad/sqrt(s); includes folded short Gauss-Markov drift).
+double gyrocompass_azimuth_bound_rad(double arw_rad_per_sqrt_s, double latitude_rad, double stop_s);
+// The bound combined with a Gaussian prior: (1/prior^2 + 1/bound^2)^-1/2.
+double combine_with_prior_rad(double bound_rad, double prior_rad);
 
 struct MonteCarloResult {
   std::string imu;
@@ -60,6 +86,17 @@ struct MonteCarloResult {
   std::uint64_t seed = 0;
   MethodSummary rida;
   MethodSummary zupt;
+  double gyro_arw_rad_per_sqrt_s = 0.0;  // the filter's effective ARW
+  double azimuth_bound_deg = 0.0;        // gyrocompass bound for this preset and stop
+  double azimuth_bound_with_prior_deg = 0.0;
+  NeesBand nees_band;  // 95 % band of a per-state mean NEES for `runs`
+  // Magnetometer survey (rida+mag): how many were used, and the heading error budget (1 sigma).
+  int mag_surveys = 0;
+  int mag_surveys_applied = 0;
+  int mag_surveys_failed_qc = 0;
+  double mag_declination_sigma_deg = 0.0;  // the reference model's
+  double mag_heading_sigma_deg = 0.0;      // mean measurement sigma (reference + sensor)
+  double mag_tilt_share_deg = 0.0;         // mean tan(I) x tilt sigma at the survey
 };
 
 // Throws std::invalid_argument for runs < 1 or a bad simulation configuration.

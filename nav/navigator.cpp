@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "nav/coarse_alignment.hpp"
 #include "nav/zupt_update.hpp"
 
@@ -115,13 +117,29 @@ bool Navigator::push(const ImuMeasurement& m, std::optional<double> encoder_angl
   const double f_noise = 4.0 * std::sqrt(6.0 / dt) * config_.noise.accel_vrw_mps_per_sqrt_s;
   const double dw_radps = (m.gyro_radps - prev_.gyro_radps).norm();
   const double df_mps2 = (m.accel_mps2 - prev_.accel_mps2).norm();
+  // The uncertainty lies along the change itself (a spin-rate change: about the spin axis, not
+  // on the tilt axes): C (dw dw^T) C^T dt^2 / 12 in the n frame.
+  const Eigen::Matrix3d c_nb_prev = mech_->state().q_nb.toRotationMatrix();
   if (dw_radps > w_noise) {
-    const double dw = dw_radps * dt;
-    for (int k = 0; k < 3; ++k) filter_.add_process_noise(kAttitude + k, dw * dw / 12.0);
+    const Eigen::Vector3d dw_n = c_nb_prev * (m.gyro_radps - prev_.gyro_radps) * dt;
+    filter_.add_process_noise(kAttitude, Eigen::Matrix3d(dw_n * dw_n.transpose() / 12.0));
+  }
+  // The x/y gyros see the spin rate through their misalignment M: their effective bias is
+  // b + M w_z, a jump of M (w_z - w_ref) fully correlated over a start ramp. The variance added
+  // so far is kept equal to sigma_M^2 (w_z - w_ref)^2, whatever the ramp's sample count.
+  if (config_.noise.gyro_cross_axis_sigma_rad > 0.0) {
+    const double dwz = std::abs(m.gyro_radps.z() - spin_rate_ref_radps_);
+    const double target = std::pow(config_.noise.gyro_cross_axis_sigma_rad * dwz, 2);
+    if (dwz > w_noise && target > cross_axis_variance_added_) {
+      for (int k = 0; k < 2; ++k) {
+        filter_.add_process_noise(kGyroBias + k, target - cross_axis_variance_added_);
+      }
+      cross_axis_variance_added_ = target;
+    }
   }
   if (df_mps2 > f_noise) {
-    const double df = df_mps2 * dt;
-    for (int k = 0; k < 3; ++k) filter_.add_process_noise(kVelocity + k, df * df / 12.0);
+    const Eigen::Vector3d df_n = c_nb_prev * (m.accel_mps2 - prev_.accel_mps2) * dt;
+    filter_.add_process_noise(kVelocity, Eigen::Matrix3d(df_n * df_n.transpose() / 12.0));
   }
   if (gap) {
     ++counters_.gaps;
@@ -137,6 +155,15 @@ bool Navigator::push(const ImuMeasurement& m, std::optional<double> encoder_angl
   filter_.accumulate(c_nb, c_nb * accel, gyro.z(), dt);
   mech_->update(gyro * dt, accel * dt, dt);
   prev_ = m;
+  if (config_.magnetometer && !survey_done_ && encoder_angle_rad) {
+    if (mode_at(m.time_s) == NavMode::kRida) {
+      survey_.add(m.mag_ut, *encoder_angle_rad);
+      survey_time_s_ += dt;
+    } else {
+      survey_.reset();  // a survey averages one uninterrupted stretch of rotation
+      survey_time_s_ = 0.0;
+    }
+  }
 
   if (m.time_s - last_epoch_s_ >= config_.update_interval_s - 1e-9) {
     epoch(m.time_s, encoder_angle_rad);
@@ -157,6 +184,7 @@ void Navigator::finish_alignment() {
   s0.lon_rad = config_.lon_rad;
   s0.height_m = config_.height_m;
   mech_.emplace(s0, config_.mechanization);
+  if (!config_.initial_q_nb) level_covariance(s0.q_nb.toRotationMatrix(), ca.samples_used);
   alignment_.clear();
   alignment_.shrink_to_fit();
   last_epoch_s_ = s0.time_s;
@@ -169,13 +197,45 @@ void Navigator::finish_alignment() {
   if (on_epoch) on_epoch(output());
 }
 
+void Navigator::level_covariance(const Eigen::Matrix3d& c_nb, std::size_t samples) {
+  // Levelling makes C_nb_est f_meas vertical, f_meas = f + db: to first order
+  // eps x f^n = -C_nb db, i.e. eps_N = -(C_nb db)_E / g, eps_E = (C_nb db)_N / g. The tilt is
+  // therefore not independent of the accelerometer bias (thesis Table 2.1's 1 deg tilt beside a
+  // 30 mg bias is not what levelling leaves: 30 mg levels to 1.7 deg): P0 carries the map
+  // eps_h = J db + levelling noise.
+  const double g = gravity_ned_mps2(config_.lat_rad, config_.height_m).z();
+  Eigen::Matrix<double, 2, 3> j;
+  j.row(0) = -c_nb.row(1) / g;
+  j.row(1) = c_nb.row(0) / g;
+  StateMatrix& p = filter_.mutable_p();
+  const Eigen::Matrix3d p_b = p.block<3, 3>(kAccelBias, kAccelBias);
+  const double window_s = static_cast<double>(samples) * nominal_dt_s_;
+  const double noise =
+      window_s > 0.0 ? config_.noise.accel_vrw_mps_per_sqrt_s / std::sqrt(window_s) / g : 0.0;
+  p.block<2, 2>(kAttitude, kAttitude) =
+      j * p_b * j.transpose() + Eigen::Matrix2d::Identity() * (noise * noise);
+  p.block<2, 3>(kAttitude, kAccelBias) = j * p_b;
+  p.block<3, 2>(kAccelBias, kAttitude) = (j * p_b).transpose();
+  // Tilt is independent of the other states' priors (velocity, azimuth, gyro).
+  for (int k = 0; k < kStateCount; ++k) {
+    if ((k >= kAttitude && k < kAttitude + 2) || (k >= kAccelBias && k < kAccelBias + 3)) continue;
+    p(kAttitude, k) = p(k, kAttitude) = 0.0;
+    p(kAttitude + 1, k) = p(k, kAttitude + 1) = 0.0;
+  }
+}
+
 void Navigator::epoch(double t, std::optional<double> encoder_angle_rad) {
   const NavState& s = mech_->state();
   const Eigen::Vector3d w_ie = earth_rate_ned_radps(s.lat_rad);
   const Eigen::Vector3d w_en = transport_rate_ned_radps(s.lat_rad, s.height_m, s.vel_ned_mps);
-  filter_.predict(w_ie + w_en, 2.0 * w_ie + w_en);
-  last_epoch_s_ = t;
   mode_ = mode_at(t);
+  const bool at_rest = config_.linearize_at_rest && mode_ != NavMode::kFree;
+  if (at_rest) {
+    filter_.predict(w_ie + w_en, 2.0 * w_ie + w_en, -gravity_ned_mps2(s.lat_rad, s.height_m));
+  } else {
+    filter_.predict(w_ie + w_en, 2.0 * w_ie + w_en);
+  }
+  last_epoch_s_ = t;
   bool any = false;
   auto count = [&](const UpdateResult& r) {
     if (r.accepted) {
@@ -194,7 +254,46 @@ void Navigator::epoch(double t, std::optional<double> encoder_angle_rad) {
                               config_.encoder_sigma_rad, config_.encoder_gate_nis));
   }
   if (any) feed_back();
+  if (config_.magnetometer && !survey_done_ && mode_ == NavMode::kRida &&
+      survey_time_s_ >= config_.magnetometer->survey_s && survey_.revolutions() >= 1.0) {
+    take_survey(t);
+  }
   if (on_epoch) on_epoch(output());
+}
+
+void Navigator::take_survey(double t) {
+  const MagnetometerAiding& ma = *config_.magnetometer;
+  survey_done_ = true;
+  const Eigen::Matrix3d c_nb = mech_->state().q_nb.toRotationMatrix();
+  const double theta = last_encoder_.value_or(0.0);
+  const Eigen::Matrix3d c_nh =
+      c_nb * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose();
+  const Eigen::Vector3d m_h = survey_.mean_housing_field_ut();
+  const StateMatrix& p = filter_.p();
+  const double tilt_sigma =
+      std::sqrt(std::max(0.0, 0.5 * (p(kAttitude, kAttitude) + p(kAttitude + 1, kAttitude + 1))));
+  MagneticSurveyResult r;
+  r.time_s = t;
+  r.revolutions = survey_.revolutions();
+  r.quality = check_survey_quality(m_h, c_nh, ma.reference, ma.sensor, survey_.samples(),
+                                   tilt_sigma, ma.qc_sigmas);
+  r.heading = survey_heading(m_h, c_nh, ma.reference, ma.sensor, survey_.samples(), c_nb.col(2));
+  if (r.quality.passed()) {
+    Eigen::Matrix<double, 1, kStateCount> h = Eigen::Matrix<double, 1, kStateCount>::Zero();
+    h.block<1, 3>(0, kAttitude) = r.heading.h_attitude.transpose();
+    Eigen::Matrix<double, 1, 1> y, rr;
+    y(0) = r.heading.innovation_rad;
+    rr(0, 0) = r.heading.sigma_rad * r.heading.sigma_rad;
+    const UpdateResult u = filter_.update<1>(y, h, rr, ma.gate_nis);
+    if (u.accepted) {
+      ++counters_.updates_accepted;
+      feed_back();
+    } else {
+      ++counters_.updates_rejected;
+    }
+    r.applied = u.accepted;
+  }
+  last_survey_ = r;
 }
 
 void Navigator::feed_back() {

@@ -21,6 +21,7 @@
 #include "nav/attitude.hpp"
 #include "nav/error_state_filter.hpp"
 #include "nav/imu_measurement.hpp"
+#include "nav/magnetic_survey.hpp"
 #include "nav/mechanization.hpp"
 #include "nav/rida_update.hpp"
 
@@ -38,6 +39,25 @@ struct TimeInterval {
   double start_s = 0.0;
   double end_s = 0.0;
   bool contains(double t) const { return t >= start_s && t < end_s; }
+};
+
+// Magnetometer heading during an R-IDA stop: one survey per stop from the housing-frame field
+// averaged over whole revolutions (nav/magnetic_survey.hpp), field-quality checked, then one
+// heading update.
+struct MagnetometerAiding {
+  MagneticReference reference;
+  SurveySensorSigma sensor;
+  double survey_s = 60.0;    // rotation time averaged before the survey is taken
+  double qc_sigmas = 3.0;    // field-quality tolerance, in sigmas of the expected error
+  double gate_nis = 15.137;  // 99.99 %, 1 dof
+};
+
+struct MagneticSurveyResult {
+  double time_s = 0.0;
+  double revolutions = 0.0;
+  SurveyQuality quality;
+  SurveyHeading heading;
+  bool applied = false;  // passed the quality check and the innovation gate
 };
 
 struct NavigatorConfig {
@@ -61,6 +81,11 @@ struct NavigatorConfig {
   double zupt_gate_nis = 21.108;
   double encoder_gate_nis = 15.137;
   std::vector<TimeInterval> outages;
+  // At a stop (ZUPT / R-IDA, and reference outages inside it) the tool is known to be at rest:
+  // linearize the filter's velocity-attitude coupling about f^n = -g^n rather than the
+  // estimated specific force (see ErrorStateFilter::predict). false: the estimated one.
+  bool linearize_at_rest = true;
+  std::optional<MagnetometerAiding> magnetometer;  // unset: no magnetometer updates
   FilterNoise noise;
   InitialSigma sigma0;
   MechanizationOptions mechanization{.hold_height = true};
@@ -105,11 +130,16 @@ class Navigator {
   const ErrorStateFilter& filter() const { return filter_; }
   const NavState& state() const;
   const NavigatorConfig& config() const { return config_; }
+  const EncoderReference& encoder_reference() const { return encoder_ref_; }
+  // The last magnetometer survey of this stop, if one was taken.
+  const std::optional<MagneticSurveyResult>& last_survey() const { return last_survey_; }
 
  private:
   void finish_alignment();
   void epoch(double t, std::optional<double> encoder_angle_rad);
   void feed_back();
+  void take_survey(double t);
+  void level_covariance(const Eigen::Matrix3d& c_nb, std::size_t samples);
   NavMode mode_at(double t) const;
 
   NavigatorConfig config_;
@@ -127,6 +157,12 @@ class Navigator {
   Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();
   double gyro_scale_z_ = 0.0;
   NavigatorCounters counters_;
+  double spin_rate_ref_radps_ = 0.0;  // spin rate the gyro-bias prior refers to (at rest)
+  double cross_axis_variance_added_ = 0.0;
+  RotationSurvey survey_;
+  double survey_time_s_ = 0.0;
+  bool survey_done_ = false;
+  std::optional<MagneticSurveyResult> last_survey_;
 };
 
 }  // namespace ridanet::nav

@@ -34,6 +34,8 @@ class EncoderReference {
   void correct(double s_est_rad);
   // Innovation alone (for diagnostics and tests): u_n . rotvec(C_nh_est C_ref^T).
   double residual_rad(const Eigen::Quaterniond& q_nb_est, double encoder_angle_rad) const;
+  // The housing attitude held as the reference (for evaluation against truth).
+  const Eigen::Quaterniond& reference_q_nh() const { return q_ref_nh_; }
 
  private:
   bool established_ = false;

@@ -54,6 +54,10 @@ struct NavArgs {
   std::uint64_t seed = 1;
   bool json = false;
   bool quiet = false;
+  std::string aiding = "rida";
+  std::string mag_reference = "wmm";
+  double stop_s = nav::kThesisRotationDuration_s;
+  bool estimated_linearization = false;
 };
 
 [[noreturn]] void bad_input(const std::string& what) {
@@ -75,32 +79,71 @@ nav::TimeInterval parse_outage(const std::string& s) {
   }
 }
 
+nlohmann::json magnetometer_json(const nav::MonteCarloResult& r) {
+  return {{"surveys", r.mag_surveys},
+          {"surveys_applied", r.mag_surveys_applied},
+          {"surveys_failed_qc", r.mag_surveys_failed_qc},
+          {"error_budget_1sigma_deg",
+           {{"reference_declination", r.mag_declination_sigma_deg},
+            {"survey_measurement", r.mag_heading_sigma_deg},
+            {"tilt_times_tan_dip", r.mag_tilt_share_deg}}}};
+}
+
+nlohmann::json per_state_json(const nav::MethodSummary& s) {
+  nlohmann::json j = nlohmann::json::object();
+  for (int i = 0; i < nav::kStateCount; ++i) {
+    // States the method never holds (zero variance: the encoder reference without R-IDA) are
+    // left out rather than reported as a perfect 0.
+    if (s.nees.used(i)) {
+      j[std::string(nav::state_name(i))] = s.nees.mean(i);
+    }
+  }
+  return j;
+}
+
 void run_monte_carlo(const NavArgs& a) {
   if (a.runs < 1) bad_input("--runs must be >= 1");
+  if (!(a.stop_s > 0.0)) bad_input("--stop-s must be > 0");
   nav::MonteCarloConfig mc;
   try {
     mc.preset = nav::imu_preset_by_name(a.imu);
   } catch (const std::invalid_argument& e) {
     bad_input(std::string("--imu: ") + e.what());
   }
+  if (a.aiding != "rida" && a.aiding != "zupt" && a.aiding != "rida+mag") {
+    bad_input("--aiding '" + a.aiding + "': use rida, zupt or rida+mag");
+  }
+  try {
+    mc.mag_reference = nav::magnetic_reference_from_string(a.mag_reference);
+  } catch (const std::invalid_argument& e) {
+    bad_input(std::string("--mag-reference: ") + e.what());
+  }
+  mc.magnetometer_heading = a.aiding == "rida+mag";
   mc.runs = a.runs;
   mc.seed = a.seed;
+  mc.rotate_s = a.stop_s;
   mc.update_interval_s = a.update_interval_s;
+  mc.linearize_at_rest = !a.estimated_linearization;
   if (!a.quiet) {
     mc.progress = [](int done, int total) {
       std::fprintf(stderr, "ridanet nav: monte carlo run %d/%d\n", done, total);
     };
   }
   const nav::MonteCarloResult r = nav::run_thesis_monte_carlo(mc);
+  const nav::MethodSummary& chosen = a.aiding == "zupt" ? r.zupt : r.rida;
   if (a.json) {
     nlohmann::json j;
     j["imu"] = r.imu;
     j["runs"] = r.runs;
     j["seed"] = r.seed;
+    j["aiding"] = a.aiding;
+    j["mag_reference"] = a.mag_reference;
+    j["linearization"] = mc.linearize_at_rest ? "at_rest" : "estimated";
     j["experiment"] = {{"azimuth_deg", mc.azimuth_deg},
                        {"initial_azimuth_sigma_deg", mc.initial_azimuth_sigma_deg},
                        {"static_s", mc.static_s},
                        {"rotation_s", mc.rotate_s},
+                       {"stop_s", mc.rotate_s},
                        {"rotation_rate_dps", nav::kRidaRate_dps},
                        {"outage_s", {mc.outage.start_s, mc.outage.end_s}}};
     auto method = [&j](const std::string& name, const nav::MethodSummary& s) {
@@ -109,28 +152,63 @@ void run_monte_carlo(const NavArgs& a) {
       j[name + "_azimuth_error_std_deg"] = s.std_error_deg;
       j[name + "_azimuth_sigma_deg"] = s.mean_sigma_deg;
       j[name + "_mean_nees_azimuth"] = s.mean_nees_azimuth;
+      j[name + "_azimuth_nees"] = s.mean_nees_azimuth;
+      j[name + "_pooled_nees"] = s.nees.pooled_mean();
+      j[name + "_per_state_nees"] = per_state_json(s);
       j[name + "_azimuth_errors_deg"] = s.azimuth_error_deg;
     };
     method("rida", r.rida);
     method("zupt", r.zupt);
+    j["per_state_nees"] = per_state_json(chosen);
+    j["nees_band_95"] = {r.nees_band.low, r.nees_band.high};
+    j["gyro_arw_effective_deg_per_sqrt_h"] = r.gyro_arw_rad_per_sqrt_s * nav::kRadToDeg * 60.0;
+    j["azimuth_bound_deg"] = r.azimuth_bound_deg;
+    j["azimuth_bound_with_prior_deg"] = r.azimuth_bound_with_prior_deg;
+    j["thesis_metric_rida_deg"] = r.rida.thesis_metric_deg;
+    j["thesis_metric_zupt_deg"] = r.zupt.thesis_metric_deg;
+    j["thesis_metric_runs"] = r.rida.thesis_metric_runs_deg.size();
     j["thesis_rida_mean_azimuth_error_deg"] = kThesisRidaMeanAzimuthError_deg;
     j["thesis_zupt_mean_azimuth_error_deg"] = kThesisZuptMeanAzimuthError_deg;
+    if (mc.magnetometer_heading) j["magnetometer"] = magnetometer_json(r);
     std::cout << j.dump(2) << '\n';
     return;
   }
   std::cout << fmt::format(
       "Thesis experiment ({}, {} runs, seed {}): 70 deg azimuth, 2 deg initial sigma,\n"
-      "120 s static + 120 s at 281.25 deg/s (ZUPT: static), reference outage 120-135 s\n\n",
-      r.imu, r.runs, r.seed);
-  std::cout << fmt::format("{:<8} {:>16} {:>12} {:>12} {:>14} {:>12}\n", "method", "mean |err| deg",
-                           "rms deg", "std deg", "filter 1s deg", "thesis deg");
+      "120 s static + {:g} s stop ({} at 281.25 deg/s; ZUPT: static), reference outage "
+      "120-135 s\n\n",
+      r.imu, r.runs, r.seed, mc.rotate_s, a.aiding == "rida+mag" ? "R-IDA+mag" : "R-IDA");
+  std::cout << fmt::format("{:<8} {:>14} {:>10} {:>10} {:>12} {:>10} {:>12} {:>10}\n", "method",
+                           "mean |err| deg", "rms deg", "std deg", "filter 1s", "az NEES",
+                           "thesis-like", "thesis");
   auto row = [](const char* name, const nav::MethodSummary& s, double thesis) {
-    std::cout << fmt::format("{:<8} {:>16.4f} {:>12.4f} {:>12.4f} {:>14.4f} {:>12.4f}\n", name,
-                             s.mean_abs_error_deg, s.rms_error_deg, s.std_error_deg,
-                             s.mean_sigma_deg, thesis);
+    std::cout << fmt::format(
+        "{:<8} {:>14.4f} {:>10.4f} {:>10.4f} {:>12.4f} {:>10.3f} {:>12.4f} "
+        "{:>10.4f}\n",
+        name, s.mean_abs_error_deg, s.rms_error_deg, s.std_error_deg, s.mean_sigma_deg,
+        s.mean_nees_azimuth, s.thesis_metric_deg, thesis);
   };
-  row("R-IDA", r.rida, kThesisRidaMeanAzimuthError_deg);
+  row(a.aiding == "rida+mag" ? "R-IDA+m" : "R-IDA", r.rida, kThesisRidaMeanAzimuthError_deg);
   row("ZUPT", r.zupt, kThesisZuptMeanAzimuthError_deg);
+  std::cout << fmt::format(
+      "\ngyrocompass bound ({:.2f} deg/sqrt(h) effective ARW, {:g} s): {:.3f} deg; with the "
+      "2 deg prior {:.3f} deg\n",
+      r.gyro_arw_rad_per_sqrt_s * nav::kRadToDeg * 60.0, mc.rotate_s, r.azimuth_bound_deg,
+      r.azimuth_bound_with_prior_deg);
+  std::cout << fmt::format("\nper-state NEES (95 % band [{:.3f}, {:.3f}] for {} runs)\n",
+                           r.nees_band.low, r.nees_band.high, r.runs);
+  std::cout << fmt::format("{:<16} {:>10} {:>10}\n", "state", "R-IDA", "ZUPT");
+  for (int i = 0; i < nav::kStateCount; ++i) {
+    auto cell = [&](const nav::MethodSummary& s) {
+      if (!s.nees.used(i)) return std::string("-");
+      const double v = s.nees.mean(i);
+      return fmt::format("{:.3f}{}", v, r.nees_band.contains(v) ? " " : "*");
+    };
+    std::cout << fmt::format("{:<16} {:>10} {:>10}\n", nav::state_name(i), cell(r.rida),
+                             cell(r.zupt));
+  }
+  std::cout << fmt::format("{:<16} {:>10.3f} {:>10.3f}\n", "pooled", r.rida.nees.pooled_mean(),
+                           r.zupt.nees.pooled_mean());
 }
 
 void run_replay(const NavArgs& a) {
@@ -293,6 +371,20 @@ void add_nav_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Monte Carlo seed")->capture_default_str();
   cmd->add_flag("--json", args->json, "Monte Carlo: print JSON");
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
+  cmd->add_option("--aiding", args->aiding,
+                  "Monte Carlo: rida | zupt | rida+mag (which method the primary keys describe; "
+                  "rida+mag adds the magnetometer survey to R-IDA)")
+      ->capture_default_str();
+  cmd->add_option("--mag-reference", args->mag_reference,
+                  "Monte Carlo rida+mag: reference field model wmm | ifr")
+      ->capture_default_str();
+  cmd->add_option("--stop-s", args->stop_s,
+                  "Monte Carlo: duration of the stop after the 120 s alignment (R-IDA rotation "
+                  "or ZUPT rest)")
+      ->capture_default_str();
+  cmd->add_flag("--estimated-linearization", args->estimated_linearization,
+                "Monte Carlo: linearize about the estimated specific force (the earlier, "
+                "inconsistent filter) instead of the known one at rest");
   cmd->callback([args] {
     if (!(args->update_interval_s > 0.0)) bad_input("--update-interval-s must be > 0");
     if (args->monte_carlo) {
