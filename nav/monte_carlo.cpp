@@ -74,14 +74,18 @@ InitialSigma initial_sigma_for(const ImuErrorParams& e, double azimuth_sigma_rad
     return std::sqrt(t.bias_turn_on_sigma * t.bias_turn_on_sigma + gm * gm +
                      t.bias.squaredNorm() / 3.0);
   };
-  s.gyro_bias_radps = std::max(s.gyro_bias_radps, bias(e.gyro));
+  // The sensor's own spread where the error model has one, Table 2.1 only where it has none: a
+  // prior far wider than the sensor leaves states the stop cannot separate (spin-axis bias and
+  // scale at one constant rate) at their prior, with a NEES of (true spread / prior)^2 << 1.
+  auto own = [](double sensor, double table) { return sensor > 0.0 ? sensor : table; };
+  s.gyro_bias_radps = own(bias(e.gyro), s.gyro_bias_radps);
   // At rest the accelerometers read gravity through their scale factor (z) and misalignment
   // (x/y): an effective bias of up to g max(scale, misalignment) the filter must allow for.
   const double g_cross = units::kStandardGravity_mps2 *
                          std::max(e.accel.misalignment_sigma_rad, e.accel.scale_factor_sigma);
-  s.accel_bias_mps2 = std::max(s.accel_bias_mps2, std::hypot(bias(e.accel), g_cross));
-  s.gyro_scale_z = std::max(
-      s.gyro_scale_z, std::hypot(e.gyro.scale_factor_sigma, std::abs(e.gyro.scale_factor.z())));
+  s.accel_bias_mps2 = own(std::hypot(bias(e.accel), g_cross), s.accel_bias_mps2);
+  s.gyro_scale_z =
+      own(std::hypot(e.gyro.scale_factor_sigma, std::abs(e.gyro.scale_factor.z())), s.gyro_scale_z);
   return s;
 }
 

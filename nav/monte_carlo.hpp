@@ -28,8 +28,9 @@ namespace ridanet::nav {
 // (density^2 += 2 sigma^2 tau, their long-term effect); longer ones become a bias random walk
 // q = 2 sigma^2 / tau (their short-term effect). Quantisation adds lsb^2 / 12 per sample.
 FilterNoise filter_noise_for(const ImuErrorParams& e, double dt_s);
-// Initial sigma: thesis Table 2.1, widened where the unit's own turn-on bias / drift / scale
-// spread is larger (the filter must not start more certain than the sensor is).
+// Initial sigma: the unit's own turn-on bias / drift / scale spread where its error model has
+// one, thesis Table 2.1 where it has none (the filter should start as certain as the sensor is,
+// neither more nor much less).
 InitialSigma initial_sigma_for(const ImuErrorParams& e, double azimuth_sigma_rad);
 
 struct MonteCarloConfig {
