@@ -14,6 +14,7 @@
 #include "services/kit/endpoints.hpp"
 #include "services/kit/latest_by_key.hpp"
 #include "tools/ridanet/commands.hpp"
+#include "tools/ridanet/monitor_state.hpp"
 #include "tools/ridanet/nav_view.hpp"
 
 namespace ridanet::cli {

@@ -2,25 +2,11 @@
 
 #include <fmt/format.h>
 
+#include "tools/ridanet/monitor_state.hpp"
+
 namespace ridanet::cli {
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-}
-
-std::string motor_verdict_name(MotorVerdict v) {
-  switch (v) {
-    case MotorVerdict::VERDICT_NONE:
-      return "none";
-    case MotorVerdict::VERDICT_ACCEPTED:
-      return "accepted";
-    case MotorVerdict::VERDICT_REJECTED_AUTH:
-      return "rejected (authentication)";
-    case MotorVerdict::VERDICT_REJECTED_REPLAY:
-      return "rejected (replay)";
-    case MotorVerdict::VERDICT_REJECTED_RANGE:
-      return "rejected (range)";
-  }
-  return "?";
 }
 
 std::string render_survey_line(const std::vector<SurveyStation>& surveys) {
@@ -33,10 +19,7 @@ std::string render_survey_line(const std::vector<SurveyStation>& surveys) {
 
 std::string render_motor_line(const std::optional<MotorStatus>& m) {
   if (!m) return "motor    no status yet";
-  const char* mode = m->mode == MotorMode::MOTOR_STOP            ? "STOP"
-                     : m->mode == MotorMode::MOTOR_CONSTANT_RATE ? "CONSTANT_RATE"
-                     : m->mode == MotorMode::MOTOR_RECIPROCATING ? "RECIPROCATING"
-                                                                 : "STEP";
+  const char* mode = motor_mode_name(m->mode);
   return fmt::format(
       "motor    {:<13} {:7.2f}°/s  last command {} {}  (accepted {}, rejected auth {} replay {} "
       "range {})",

@@ -11,7 +11,6 @@
 
 namespace ridanet::cli {
 
-std::string motor_verdict_name(MotorVerdict v);
 // "survey   #0 md 0.0 m  inc 0.01 ± 0.02°  azi 70.41 ± 1.95°" (empty without surveys)
 std::string render_survey_line(const std::vector<SurveyStation>& surveys);
 // "motor    CONSTANT_RATE 281.25°/s  last cmd 6100 accepted  (accepted 1, rejected 0/0/0)"
