@@ -19,7 +19,9 @@
 #include "bha/imu_flags.hpp"
 #include "nav/imu_simulator.hpp"
 #include "nav/increment_csv.hpp"
+#include "nav/imu_preset.hpp"
 #include "nav/online_navigator.hpp"
+#include "nav/online_navigator_preset.hpp"
 #include "services/kit/endpoints.hpp"
 #include "services/kit/service_run.hpp"
 
@@ -33,6 +35,7 @@ struct Options {
   kit::ServiceOptions service;
   std::string run_dir = ".";
   std::string key_file;  // default RUN_DIR/motor.key
+  std::string imu = "memsense";  // the sensor the filter is tuned to
   uint32_t capsule_id = 1;
   uint32_t motor_id = 1;
   double lat_deg = nav::kThesisLabLatitude_deg;
@@ -60,6 +63,7 @@ nav::OnlineNavigatorConfig nav_config(const Options& o) {
   c.rida_request_after_static_s = o.rida_after_static_s;
   c.rida_rate_radps = o.rida_rate_dps * kDeg;
   c.rida_duration_s = o.rida_duration_s;
+  nav::apply_sensor_preset(c, nav::imu_preset_by_name(o.imu));
   return c;
 }
 
@@ -289,7 +293,15 @@ int run(const Options& o, kit::ServiceRun& svc) {
       {"final_roll_deg", out.attitude.roll_rad / kDeg},
       {"final_pitch_deg", out.attitude.pitch_rad / kDeg},
       {"final_azimuth_deg", out.attitude.azimuth_rad / kDeg},
-      {"final_azimuth_sigma_deg", out.attitude_sigma_rad[2] / kDeg}};
+      {"final_azimuth_sigma_deg", out.attitude_sigma_rad[2] / kDeg},
+      // The same samples through the same filter, offline.
+      {"replay_command",
+       fmt::format("ridanet nav {} --format increments --imu {} --alignment-s {} "
+                   "--rida-request-after-s {} --rida-duration-s {} --rida-rate-dps {} --lat-deg {} "
+                   "--lon-deg {} --height-m {} --declination-deg {} --json",
+                   (dir / "navigator-input.csv").string(), o.imu, o.alignment_s,
+                   o.rida_after_static_s, o.rida_duration_s, o.rida_rate_dps, o.lat_deg, o.lon_deg,
+                   o.height_m, o.declination_deg)}};
   std::ofstream(dir / "navigator.json") << j.dump(2) << "\n";
   fmt::print(stderr, "navigator: {}\n", j.dump());
   return 0;
@@ -304,6 +316,9 @@ int main(int argc, char** argv) {
   app.add_option("--run-dir", o.run_dir, "Run folder: navigator-input.csv and navigator.json go here")
       ->capture_default_str();
   app.add_option("--key", o.key_file, "Command key file (default: RUN_DIR/motor.key)");
+  app.add_option("--imu", o.imu, "The capsule's sensor preset, which the filter is tuned to")
+      ->check(CLI::IsMember({"memsense", "adis16488a", "stim300"}))
+      ->capture_default_str();
   app.add_option("--capsule-id", o.capsule_id)->capture_default_str();
   app.add_option("--motor-id", o.motor_id)->capture_default_str();
   app.add_option("--lat-deg", o.lat_deg)->capture_default_str();

@@ -67,9 +67,13 @@ void SurfaceBridge::ask_backfill(relay::TimeNs now_ns, relay::Station& engine) {
   const auto older = now_ns - static_cast<relay::TimeNs>(params_.backfill_after_s * 1e9);
   const auto repeat = static_cast<relay::TimeNs>(params_.backfill_repeat_s * 1e9);
   for (const auto& r : ledger_.missing_ranges(older, params_.backfill_max_ranges)) {
-    auto it = asked_.find(r.first);
-    if (it != asked_.end() && now_ns - it->second < repeat) continue;
-    asked_[r.first] = now_ns;
+    // Not again while an earlier request covering it may still be answered (a range that
+    // shrank as the re-sent samples came in is covered by the request for the whole of it).
+    bool covered = false;
+    for (const auto& [first, a] : asked_)
+      covered = covered || (first <= r.first && r.last <= a.last && now_ns - a.at_ns < repeat);
+    if (covered) continue;
+    asked_[r.first] = {r.last, now_ns};
     BackfillRequest req;
     req.capsule_id = params_.capsule_id;
     req.request_id = next_request_id_++;

@@ -63,7 +63,11 @@ class SurfaceBridge final : public RoleApp {
   bool started_ = false;
   relay::SampleLedger ledger_;
   relay::TimeNs next_backfill_check_ns_ = 0;
-  std::map<uint32_t, relay::TimeNs> asked_;  // first sequence of a range -> when asked
+  struct Asked {
+    uint32_t last = 0;
+    relay::TimeNs at_ns = 0;
+  };
+  std::map<uint32_t, Asked> asked_;  // first sequence of a range asked for -> its end, when
   uint32_t next_request_id_ = 1;
   uint64_t packets_ok_ = 0, packets_bad_crc_ = 0, delivered_octets_ = 0, statuses_ = 0;
   uint64_t backfill_requests_ = 0, route_changes_ = 0;

@@ -125,8 +125,9 @@ TEST_P(WholeSystem, DeliversTheCapsulesSamplesAndNavigatesLikeTheOfflineReplay) 
   EXPECT_EQ(j.at("motor").at("rejected_auth").get<uint64_t>(), 0u);
   ASSERT_FALSE(nav.at("final_azimuth_error_deg").is_null()) << nav.dump(2);
   // Offline: the same samples through `ridanet nav` give the same azimuth.
-  const auto offline =
-      run_ridanet("nav " + (run / "navigator-input.csv").string() + " --format increments --json");
+  const auto offline = run_ridanet("nav " + (run / "navigator-input.csv").string() +
+                                   " --format increments --json --alignment-s 5 "
+                                   "--rida-request-after-s 8 --rida-duration-s 10");
   ASSERT_EQ(offline.exit_code, 0) << offline.err;
   const auto o = nlohmann::json::parse(offline.out);
   const auto navigator = nlohmann::json::parse(slurp_file((run / "navigator.json").string()));
@@ -205,12 +206,13 @@ TEST(WholeSystemFaults, CapsuleKilledAndRestartedLosesNothingLogged) {
   EXPECT_GE(v.at("capsule_samples").get<uint64_t>(), 150u) << v.dump(2);
 }
 
-// A relay killed mid-stop where nothing can route around it (fixed routes): samples pile up and
-// are dropped at the BHA; after its restart the surface asks for the gaps and the capsule
-// re-sends them from its log. At the end nothing logged is missing, and some came by backfill.
+// A relay killed mid-stop: until DDS liveliness names it dead and the BHA routes around it, the
+// BHA's frames to it go unanswered and are dropped (retries exhausted); the surface asks for the
+// gaps and the capsule re-sends them from its log. At the end nothing logged is missing, and
+// some came by backfill.
 TEST(WholeSystemFaults, RelayKilledMidStopIsRecoveredByBackfill) {
   const auto dir = fresh_dir("relay_kill");
-  ChildProcess up(up_args(dir, "cyclonedds", 60, {"--fixed-routes"}), (dir / "up.log").string());
+  ChildProcess up(up_args(dir, "cyclonedds", 60), (dir / "up.log").string());
   const auto run = dir / "run";
   auto observer = bus::Participant::create(bus::Vendor::cyclonedds, 0);
   Delivered delivered(*observer);
@@ -227,7 +229,7 @@ TEST(WholeSystemFaults, RelayKilledMidStopIsRecoveredByBackfill) {
   ASSERT_TRUE(stations.wait_until(
       [&] {
         const auto b = stations.get(0);
-        return b && b->drops_queue_full + b->drops_retry_exhausted >= 10;
+        return b && b->drops_queue_full + b->drops_retry_exhausted >= 1;
       },
       std::chrono::steady_clock::now() + 60s))
       << "the BHA never dropped a packet while its only next hop was dead";
@@ -238,8 +240,7 @@ TEST(WholeSystemFaults, RelayKilledMidStopIsRecoveredByBackfill) {
   const auto v = verify(run);
   EXPECT_EQ(v.at("mismatched").get<uint64_t>(), 0u) << v.dump(2);
   EXPECT_GT(v.at("backfilled").get<uint64_t>(), 0u) << v.dump(2);
-  // What was logged more than the backfill delay before the end is all there.
-  EXPECT_LE(v.at("missing").get<uint64_t>(), 30u) << v.dump(2);
+  EXPECT_EQ(v.at("missing").get<uint64_t>(), 0u) << v.dump(2);
   EXPECT_EQ(j.at("verify").at("mismatched").get<uint64_t>(), 0u);
 }
 

@@ -90,10 +90,17 @@ void run(const CommandOptions& o) {
   cmd_out.write(c);
   fmt::print(stderr, "ridanet command: sent command {} ({} °/s for {} s); waiting for the motor\n",
              c.command_id, o.rate_dps, o.duration_s);
+  // The answer is the first status that has judged one more command than before, this one (a
+  // replayed id equals the last one: only the count tells the new verdict from the old).
+  const auto judged = [](const MotorStatus& s) {
+    return uint64_t{s.accepted} + s.rejected_auth + s.rejected_replay + s.rejected_range;
+  };
+  const uint64_t judged_before = before ? judged(*before) : 0;
   const bool answered = status.wait_until(
       [&] {
         const auto s = status.get(o.motor_id);
-        return s && s->last_command_id == c.command_id && s->last_verdict != MotorVerdict::VERDICT_NONE;
+        return s && judged(*s) > judged_before && s->last_command_id == c.command_id &&
+               s->last_verdict != MotorVerdict::VERDICT_NONE;
       },
       steady_clock::now() + duration_cast<steady_clock::duration>(duration<double>(o.timeout_s)));
   if (!answered) {

@@ -29,6 +29,7 @@
 #include "nav/monte_carlo.hpp"
 #include "nav/navigator.hpp"
 #include "nav/online_navigator.hpp"
+#include "nav/online_navigator_preset.hpp"
 #include "nav/record_reader.hpp"
 #include "tools/ridanet/commands.hpp"
 
@@ -269,10 +270,7 @@ void run_increments(const NavArgs& a) {
   } catch (const std::invalid_argument& e) {
     bad_input(std::string("--imu: ") + e.what());
   }
-  // Noise densities are rate-free; the quantisation term is the capsule's 150 Hz sensor's.
-  const nav::ImuErrorParams params = nav::imu_error_params(preset);
-  cfg.noise = nav::filter_noise_for(params, 1.0 / nav::kThesisSampleRate_hz);
-  cfg.sigma0 = nav::initial_sigma_for(params, cfg.sigma0.azimuth_rad);
+  nav::apply_sensor_preset(cfg, preset);
   std::optional<nav::OnlineNavigator> navigator;
   try {
     navigator.emplace(cfg);

@@ -59,7 +59,8 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
                        "--encoding", o.encoding, "--seed", std::to_string(o.seed)});
   ChildSpec navigator{"navigator", common("ridanet-navigator", proc + 2), log("navigator")};
   navigator.argv.insert(navigator.argv.end(),
-                        {"--key", o.key_file, "--alignment-s", fmt::format("{}", o.alignment_s),
+                        {"--key", o.key_file, "--imu", o.imu, "--alignment-s",
+                         fmt::format("{}", o.alignment_s),
                          "--rida-after-s", fmt::format("{}", o.rida_after_s), "--rida-duration-s",
                          fmt::format("{}", o.rida_duration_s)});
   if (o.no_rotation) navigator.argv.emplace_back("--no-rotation");
