@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-# C is needed: Cyclone's idlc emits C99 type support (see ../shared/DDS-NOTES.md).
+# C is needed: Cyclone's idlc emits C99 type support (the DDS notes of the shared project folder, DDS-NOTES.md).
 project(ridanet VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -44,9 +44,8 @@ find_package(Boost 1.74 REQUIRED)
 add_library(ridanet_warnings INTERFACE)
 target_compile_options(ridanet_warnings INTERFACE $<$<COMPILE_LANGUAGE:CXX>:${RIDANET_WARNINGS}>)
 
-# Where the shared reference data lives (../shared/data beside the checkout).
-get_filename_component(RIDANET_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
-set(RIDANET_SHARED_DIR ${RIDANET_SHARED_DIR} CACHE PATH "Folder holding data/ and reference/")
+# The reference data the tests read, in the repository with its provenance (data/README.md).
+set(RIDANET_DATA_DIR ${CMAKE_SOURCE_DIR}/data)
 
 add_subdirectory(idl)
 add_subdirectory(relay)

@@ -1,6 +1,6 @@
 # tests/ mirrors the source tree. ridanet_add_test(NAME SRC... LIBS ...) builds one gtest program
-# and registers its tests with ctest. Tests find the shared reference data through
-# RIDANET_SHARED_DIR (compiled in) so they run from any folder.
+# and registers its tests with ctest. Tests find the reference data (data/, with its
+# provenance) through RIDANET_DATA_DIR (compiled in) so they run from any folder.
 include(GoogleTest)
 find_package(benchmark REQUIRED)
 
@@ -8,7 +8,7 @@ function(ridanet_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE RIDANET_SHARED_DIR="${RIDANET_SHARED_DIR}"
+  target_compile_definitions(${name} PRIVATE RIDANET_DATA_DIR="${RIDANET_DATA_DIR}"
                              RIDANET_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                              RIDANET_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main

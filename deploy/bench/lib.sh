@@ -7,7 +7,8 @@
 #  - bench_report: one line per run from the summary JSON, the logs and the samples.
 set -euo pipefail
 
-RIDANET_BIN="${RIDANET_BIN:-/work/main/build/bin}"
+# The binaries of the checkout this script belongs to, unless told otherwise.
+RIDANET_BIN="${RIDANET_BIN:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)/build/bin}"
 BENCH_OUT="${BENCH_OUT:-/tmp/ridanet-bench}"
 
 bench_enter_netns() {

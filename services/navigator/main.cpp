@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -183,6 +184,13 @@ class SequenceOrder {
   uint64_t late_ = 0, skipped_ = 0;
 };
 
+nlohmann::json quantiles(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
+  return {{"p50", at(0.5)}, {"p99", at(0.99)}, {"max", v.back()}, {"count", v.size()}};
+}
+
 int run(const Options& o, kit::ServiceRun& svc) {
   const std::filesystem::path dir(o.run_dir);
   const auto key_path = o.key_file.empty() ? (dir / "motor.key").string() : o.key_file;
@@ -220,6 +228,9 @@ int run(const Options& o, kit::ServiceRun& svc) {
   int64_t next_nav_mono = 0;
   uint32_t command_id = 0;
   uint64_t nav_published = 0, commands = 0;
+  // Benchmarks: the age of each published state (model time now - the sample time it
+  // describes: capsule sample -> navigator publish) and the filter's cost per sample.
+  std::vector<double> age_ms, cost_us;
   uint32_t survey_index = 0;
   auto publish_survey = [&](const nav::OnlineSurvey& sv) {
     SurveyStation st;
@@ -239,7 +250,9 @@ int run(const Options& o, kit::ServiceRun& svc) {
     const int64_t mono = kit::monotonic_ns();
     while (auto row = order.next(mono, hold_ns)) {
       nav::write_increment_csv_row(csv, row->seq, row->sample);
+      const int64_t t0 = kit::monotonic_ns();
       const auto step = navigator.push(row->sample);
+      cost_us.push_back(static_cast<double>(kit::monotonic_ns() - t0) * 1e-3);
       if (step.survey) publish_survey(*step.survey);
       if (step.rotation) {
         MotorCommand c;
@@ -263,8 +276,10 @@ int run(const Options& o, kit::ServiceRun& svc) {
     const int64_t now_mono = kit::monotonic_ns();
     if (now_mono >= next_nav_mono) {
       if (navigator.counters().samples > 0) {
-        nav_out.write(to_wire(navigator, o.capsule_id));
+        const auto state = to_wire(navigator, o.capsule_id);
+        nav_out.write(state);
         ++nav_published;
+        age_ms.push_back(static_cast<double>(clock->now() - static_cast<int64_t>(state.time_ns)) * 1e-6);
       }
       next_nav_mono = now_mono + nav_period;
     }
@@ -287,6 +302,8 @@ int run(const Options& o, kit::ServiceRun& svc) {
       {"commands_sent", commands},
       {"surveys", c.surveys},
       {"nav_state_published", nav_published},
+      {"nav_state_age_ms", quantiles(age_ms)},
+      {"cost_per_sample_us", quantiles(cost_us)},
       {"aligned", out.aligned},
       {"final_time_ns", out.time_ns},
       {"final_mode", std::string(nav::to_string(out.mode))},

@@ -125,7 +125,7 @@ TEST(AllanDeviation, NoiseTermsFromConstructedCurve) {
   EXPECT_LE(t.tau_at_min_s, 2000.0);
 }
 
-// Real data: the Xsens gyro during the record's first 50 s at rest (../shared/data, raw counts,
+// Real data: the Xsens gyro during the record's first 50 s at rest (data/, raw counts,
 // ~100 Hz). At short tau a MEMS gyro is white-noise dominated, so the random-walk coefficient
 // read off the -1/2 line must agree with the one computed independently from the sample
 // standard deviation, N = sigma sqrt(tau0) (IEEE 952 C.1), within 10 % (bias drift and
@@ -135,7 +135,7 @@ TEST(AllanDeviation, XsensGyroAtRestRandomWalkMatchesSampleSigma) {
   o.format = ridanet::nav::TableFormat::kWhitespaceNoHeader;
   o.expected_columns = 4;
   const auto t = ridanet::nav::read_table_file(
-      std::string(RIDANET_SHARED_DIR) + "/data/xsens-static-positions/xsens_gyro.mat", o);
+      std::string(RIDANET_DATA_DIR) + "/xsens-static-positions/xsens_gyro.mat", o);
   const double tau0 = (t.rows[4999][0] - t.rows[0][0]) / 4999.0;
   for (std::size_t axis = 1; axis <= 3; ++axis) {
     std::vector<double> y;

@@ -1,5 +1,5 @@
 // Multi-position static calibration: synthetic positions with known errors, and the real Xsens
-// record from IMU-TK (../shared/data/xsens-static-positions, raw counts, no truth file).
+// record from IMU-TK (data/xsens-static-positions, raw counts, no truth file).
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -85,7 +85,7 @@ std::vector<Eigen::Vector3d> read_xsens(const std::string& name, double* period_
   o.format = ridanet::nav::TableFormat::kWhitespaceNoHeader;
   o.expected_columns = 4;
   const auto t = ridanet::nav::read_table_file(
-      std::string(RIDANET_SHARED_DIR) + "/data/xsens-static-positions/" + name, o);
+      std::string(RIDANET_DATA_DIR) + "/xsens-static-positions/" + name, o);
   std::vector<Eigen::Vector3d> x;
   for (const auto& r : t.rows) {
     x.emplace_back(r[1], r[2], r[3]);

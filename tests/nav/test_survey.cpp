@@ -23,7 +23,7 @@ class IscwsaWell : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(IscwsaWell, EveryStationWithin6mm) {
   const std::string path =
-      std::string(RIDANET_SHARED_DIR) + "/data/iscwsa-wellpaths/" + GetParam() + ".csv";
+      std::string(RIDANET_DATA_DIR) + "/iscwsa-wellpaths/" + GetParam() + ".csv";
   const auto table = ridanet::nav::read_table_file(path);
   const auto md = table.column("md_m"), inc = table.column("inc_deg"),
              azi = table.column("azi_deg"), tvd = table.column("tvd_m"),

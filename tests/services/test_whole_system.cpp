@@ -131,7 +131,7 @@ TEST_P(WholeSystem, DeliversTheCapsulesSamplesAndNavigatesLikeTheOfflineReplay) 
   ASSERT_EQ(offline.exit_code, 0) << offline.err;
   const auto o = nlohmann::json::parse(offline.out);
   const auto navigator = nlohmann::json::parse(slurp_file((run / "navigator.json").string()));
-  EXPECT_NEAR(o.at("final_azimuth_deg").get<double>(),
+  EXPECT_NEAR(o.at("final").at("azimuth_deg").get<double>(),
               navigator.at("final_azimuth_deg").get<double>(), 0.01);
   std::printf("%s: %llu samples matched, azimuth %.3f ± %.3f° (error %.3f°), stops %d\n",
               GetParam().c_str(), static_cast<unsigned long long>(v["matched"].get<uint64_t>()),

@@ -1,5 +1,5 @@
 // `ridanet survey` as a user runs it: the built binary, real files, exit codes and messages.
-// Reference positions are the ISCWSA published values in ../shared/data (0.006 m tolerance:
+// Reference positions are the ISCWSA published values in data/ (0.006 m tolerance:
 // published values are rounded to 0.01 m, our output to 0.0001 m).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -46,7 +46,7 @@ std::vector<std::vector<double>> parse_csv_body(const std::string& text, std::st
 }
 
 TEST(SurveyCommand, ReproducesIscwsaWell02) {
-  const std::string path = std::string(RIDANET_SHARED_DIR) + "/data/iscwsa-wellpaths/02.csv";
+  const std::string path = std::string(RIDANET_DATA_DIR) + "/iscwsa-wellpaths/02.csv";
   const auto r = run(path + " --start-north 100");  // well 02 starts at N = 100 m
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::string header, ref_header;

@@ -32,6 +32,7 @@
 #include "tools/ridanet/monitor_terminal.hpp"
 #include "tools/ridanet/nav_view.hpp"
 #include "tools/ridanet/process_group.hpp"
+#include "tools/ridanet/process_usage.hpp"
 #include "tools/ridanet/run_summary.hpp"
 #include "tools/ridanet/run_watch.hpp"
 #include "tools/ridanet/scenario_options.hpp"
@@ -388,7 +389,15 @@ void run_up(UpOptions& o) {
   }
 
   // Phase 5: stop. Stations freeze at the stop and keep repeating their final numbers; the
-  // services write their own files and exit.
+  // services write their own files and exit. What each process cost over the run, first.
+  nlohmann::json usage = nlohmann::json::array();
+  const double run_wall_s = static_cast<double>(monotonic_ns() - epoch) * 1e-9;
+  for (const auto& c : group.children())
+    if (auto u = process_usage(c.pid); u && !c.exited)
+      usage.push_back({{"name", c.spec.name},
+                       {"cpu_s", u->cpu_s},
+                       {"cpu_pct_of_core", run_wall_s > 0 ? 100.0 * u->cpu_s / run_wall_s : 0.0},
+                       {"rss_mb", u->rss_mb}});
   const int64_t stop_mono = monotonic_ns();
   const auto stop_seen = steady_clock::now();
   const int64_t stop_model = clock.model_at(stop_mono);
@@ -434,6 +443,8 @@ void run_up(UpOptions& o) {
               {"interrupted", interrupted.load()},
               {"final_stream_report", final_ok}};
   j["link_budget"] = link_budget_json(pl.budget);
+  // CPU from launch (start-up included) over the run's wall time; RSS at the stop.
+  j["process_usage"] = usage;
   if (capsule) add_capsule_blocks(j, watch, pl.dir);
   const std::string summary_path = o.summary.empty() ? (pl.dir / "summary.json").string() : o.summary;
   write_summary(o, pl.dir, j);
