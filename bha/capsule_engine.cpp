@@ -56,18 +56,32 @@ void CapsuleEngine::start_at_instant(uint64_t k) {
 CapsuleStep CapsuleEngine::step(const nav::SpinSample& spin) {
   const uint64_t t_ns = instant_ns(next_k_);
   const auto s = sensor_.sample(static_cast<double>(t_ns) * 1e-9, spin);
+  return finish_step(t_ns, s.measurement, s.truth);
+}
+
+CapsuleStep CapsuleEngine::step_recorded(const nav::ImuMeasurement& m) {
+  const uint64_t t_ns = instant_ns(next_k_);
+  nav::TableTruth unknown;
+  unknown.time_s = static_cast<double>(t_ns) * 1e-9;
+  return finish_step(t_ns, m, unknown);
+}
+
+CapsuleStep CapsuleEngine::finish_step(uint64_t t_ns, const nav::ImuMeasurement& measured,
+                                       const nav::TableTruth& truth) {
+  nav::ImuMeasurement m = measured;
+  m.time_s = static_cast<double>(t_ns) * 1e-9;
   CapsuleStep out;
-  out.truth = s.truth;
+  out.truth = truth;
   out.raw.sequence = raw_sequence_++;
   out.raw.time_ns = t_ns;
   for (int i = 0; i < 3; ++i) {
-    out.raw.gyro_radps[i] = s.measurement.gyro_radps[i];
-    out.raw.accel_mps2[i] = s.measurement.accel_mps2[i];
-    out.raw.mag_ut[i] = s.measurement.mag_ut[i];
+    out.raw.gyro_radps[i] = m.gyro_radps[i];
+    out.raw.accel_mps2[i] = m.accel_mps2[i];
+    out.raw.mag_ut[i] = m.mag_ut[i];
   }
   out.raw.temperature_degc = static_cast<float>(config_.sensor.temperature_c);
   ++next_k_;
-  const auto inc = integrator_.push(t_ns, s.measurement);
+  const auto inc = integrator_.push(t_ns, m);
   if (!inc) return out;
   // What the radio packet can carry, exactly.
   relay::PackedImuSample p;

@@ -55,10 +55,16 @@ class CapsuleEngine {
 
   // Sample instant next_instant() with the shaft's spin then.
   CapsuleStep step(const nav::SpinSample& spin);
+  // Instant next_instant() from a recorded measurement instead of the sensor model (replay of
+  // a recorded file: the motion is whatever was recorded; the truth is unknown and left at
+  // identity). Its own time is replaced by the instant's.
+  CapsuleStep step_recorded(const nav::ImuMeasurement& m);
   [[nodiscard]] int samples_per_output() const { return n_; }
   [[nodiscard]] uint32_t next_sequence() const { return next_sequence_; }
 
  private:
+  CapsuleStep finish_step(uint64_t t_ns, const nav::ImuMeasurement& m, const nav::TableTruth& truth);
+
   CapsuleEngineConfig config_;
   int n_;
   nav::CapsuleSensor sensor_;

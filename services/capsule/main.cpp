@@ -19,6 +19,7 @@
 #include "nav/imu_preset.hpp"
 #include "nav/imu_simulator.hpp"
 #include "nav/magnetometer_model.hpp"
+#include "nav/record_reader.hpp"
 #include "relay/scenario.hpp"
 #include "services/kit/endpoints.hpp"
 #include "services/kit/service_run.hpp"
@@ -51,6 +52,8 @@ struct Options {
   double declination_deg = nav::kThesisDeclination_deg;
   double roll_deg = 0.0, pitch_deg = 0.0, azimuth_deg = nav::kThesisAzimuth_deg;
   double backfill_per_output = 2.0;  // re-sent samples per output interval, at most
+  std::string record;                // replay this recorded file instead of the sensor model
+  std::string record_format = "auto";
 };
 
 // The shaft's spin at model time t from the encoder samples around it.
@@ -142,7 +145,26 @@ int run(const Options& o, kit::ServiceRun& svc) {
        {}});
   const uint32_t first_sequence = last ? *last + 1 : 0;
   if (last) fmt::print(stderr, "ridanet-capsule: resuming after logged sample {}\n", *last);
-  bha::CapsuleEngine engine(engine_config(o, format), first_sequence);
+  auto config = engine_config(o, format);
+  // A recorded file replaces the sensor model: its samples play at their own rate from the
+  // run's start, whatever the motor does (the file holds the motion that was recorded).
+  std::optional<nav::ImuRecord> record;
+  if (!o.record.empty()) {
+    nav::RecordOptions ro;
+    ro.format = o.record_format == "thesis"    ? nav::RecordFormat::kThesis
+                : o.record_format == "ridanet" ? nav::RecordFormat::kRidanet
+                                               : nav::RecordFormat::kAuto;
+    record = nav::read_imu_record(o.record, ro);
+    if (record->samples.size() < 2)
+      throw std::invalid_argument("--record " + o.record + ": fewer than two samples");
+    const auto& s = record->samples;
+    const double rate = record->metadata.sample_rate_hz.value_or(
+        static_cast<double>(s.size() - 1) / (s.back().time_s - s.front().time_s));
+    config.sensor.sample_rate_hz = rate;
+    fmt::print(stderr, "ridanet-capsule: replaying {} ({} samples at {:.3f} Hz, {:.1f} s)\n",
+               o.record, s.size(), rate, static_cast<double>(s.size()) / rate);
+  }
+  bha::CapsuleEngine engine(config, first_sequence);
 
   auto& p = svc.participant();
   SpinHistory spin;
@@ -182,15 +204,24 @@ int run(const Options& o, kit::ServiceRun& svc) {
     for (;;) {
       const uint64_t t = engine.next_instant_ns();
       if (static_cast<int64_t>(t) > now - kEncoderWait_ns) break;
-      const auto s = spin.at(t, static_cast<uint64_t>(now));
-      if (!s) break;
-      const auto step = engine.step(*s);
+      std::optional<bha::CapsuleStep> stepped;
+      if (record) {
+        const auto k = engine.next_instant();
+        if (k >= record->samples.size()) break;  // the record has ended: nothing more to send
+        stepped = engine.step_recorded(record->samples[k]);
+      } else {
+        const auto s = spin.at(t, static_cast<uint64_t>(now));
+        if (!s) break;
+        stepped = engine.step(*s);
+      }
+      const auto& step = *stepped;
       log.append(step.raw);
       ++raws;
       if (!step.output) continue;
       log.append(*step.output);
       imu_out.write(*step.output);
       ++outputs;
+      if (record) continue;  // no truth for a recorded file
       const auto e = nav::euler_from_quat(step.truth.q_nb);
       Truth tr;
       tr.capsule_id = o.capsule_id;
@@ -266,6 +297,13 @@ int main(int argc, char** argv) {
   app.add_option("--pitch-deg", o.pitch_deg, "Base attitude: pitch")->capture_default_str();
   app.add_option("--azimuth-deg", o.azimuth_deg, "Base attitude: azimuth of body x")
       ->capture_default_str();
+  app.add_option("--record", o.record,
+                 "Replay this recorded IMU file (thesis or ridanet format, nav/record_reader.hpp) "
+                 "instead of the sensor model; its rate must be a multiple of --rate-hz")
+      ->check(CLI::ExistingFile);
+  app.add_option("--record-format", o.record_format, "auto, thesis or ridanet")
+      ->check(CLI::IsMember({"auto", "thesis", "ridanet"}))
+      ->capture_default_str();
   app.add_option("--backfill-per-output", o.backfill_per_output,
                  "Re-sent samples per output interval, at most")
       ->capture_default_str();
@@ -274,6 +312,9 @@ int main(int argc, char** argv) {
   try {
     svc.start(o.service);
     return run(o, svc);
+  } catch (const nav::CsvError& e) {
+    fmt::print(stderr, "ridanet-capsule: --record: {}\n", e.what());
+    return 2;
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "ridanet-capsule: {}\n", e.what());
     return 2;

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <fstream>
+#include <optional>
 #include <mutex>
 
 #include "bha/command_auth.hpp"
@@ -38,10 +40,31 @@ int64_t instant_ns(uint64_t k) {
   return std::llround(static_cast<double>(k) * 1e9 / kEncoderRate_hz);
 }
 
+// The replay counter survives a restart of the controller: the last accepted command id is kept
+// in RUN_DIR/motor.last_command (written whole, then renamed into place).
+std::optional<uint32_t> load_last_accepted(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  uint32_t id = 0;
+  if (f >> id) return id;
+  return std::nullopt;
+}
+
+void store_last_accepted(const std::filesystem::path& p, uint32_t id) {
+  const auto tmp = p.string() + ".tmp";
+  std::ofstream(tmp) << id << "\n";
+  std::filesystem::rename(tmp, p);
+}
+
 int run(const Options& o, kit::ServiceRun& svc) {
-  const auto key_path =
-      o.key_file.empty() ? (std::filesystem::path(o.run_dir) / "motor.key").string() : o.key_file;
-  bha::CommandVerifier verifier(bha::load_command_key_file(key_path), o.motor_id);
+  const std::filesystem::path dir(o.run_dir);
+  const auto key_path = o.key_file.empty() ? (dir / "motor.key").string() : o.key_file;
+  const auto counter_path = dir / "motor.last_command";
+  const auto last_accepted = load_last_accepted(counter_path);
+  if (last_accepted)
+    fmt::print(stderr, "ridanet-motor: commands must be newer than {} (accepted before a restart)\n",
+               *last_accepted);
+  bha::CommandVerifier verifier(bha::load_command_key_file(key_path), o.motor_id, bha::MotorLimits{},
+                                last_accepted);
   bha::StepperMotor motor;
   auto& p = svc.participant();
   std::mutex mu;
@@ -99,6 +122,7 @@ int run(const Options& o, kit::ServiceRun& svc) {
       if (v.verdict == MotorVerdict::VERDICT_ACCEPTED) {
         const auto outcome = motor.command(c, t);
         last_command_t = t;
+        store_last_accepted(counter_path, c.command_id);
         fmt::print(stderr, "ridanet-motor: command {} accepted at {:.3f} s{}\n", c.command_id,
                    static_cast<double>(t) * 1e-9,
                    outcome.accepted ? "" : " but not executable: " + outcome.problem);

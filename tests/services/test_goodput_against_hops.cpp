@@ -107,8 +107,10 @@ TEST(GoodputAgainstHops, DdsStringFallsWithHopCountAsTheVirtualAirPredicts) {
     EXPECT_GE(dds_bps[i], 0.9 * lo_bps[i]);
     EXPECT_LE(dds_bps[i], 1.1 * hi_bps[i]);
   }
-  // Three hops share one collision domain and the BHA starves its relays: the model puts 3-hop
-  // goodput at 5-12 % of 1-hop goodput. DDS must fall the same way.
+  // One hop is held to the 115 200-baud UART (88 payload octets per 97 octet times, 83.6 kb/s;
+  // relay/xbee_serial.hpp); three hops share one collision domain, so each frame takes the air
+  // three times: at most a third of the air's one-hop rate (144.7 kb/s / 3 = 48 kb/s, 58 % of
+  // the UART's). DDS must fall with the hops as the model does.
   EXPECT_LT(dds_bps[1], 1.1 * hi_bps[1] / lo_bps[0] * dds_bps[0]);
-  EXPECT_LT(dds_bps[1], 0.2 * dds_bps[0]);
+  EXPECT_LT(dds_bps[1], 0.58 * dds_bps[0]);
 }

@@ -73,6 +73,7 @@ struct UpOptions {
   double rida_after_s = 40.0;
   double rida_duration_s = 60.0;
   bool no_rotation = false;
+  std::string imu_record;  // the capsule replays a recorded file instead of its sensor model
   std::string monitor;  // --monitor ADDR:PORT: serve ridanet monitor's page during the run
 };
 
@@ -250,6 +251,7 @@ void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& g
   lo.rida_after_s = o.rida_after_s;
   lo.rida_duration_s = o.rida_duration_s;
   lo.no_rotation = o.no_rotation;
+  if (!o.imu_record.empty()) lo.imu_record = fs::absolute(o.imu_record).string();
   if (o.source == "capsule") {
     // A per-run key, 0600 in the run folder: the motor accepts only commands signed with it.
     lo.key_file = (pl.dir / "motor.key").string();
@@ -480,6 +482,10 @@ void add_up_command(CLI::App& app) {
   cmd->add_option("--imu", o.imu, "Capsule sensor preset: memsense, adis16488a, stim300")
       ->check(CLI::IsMember({"memsense", "adis16488a", "stim300"}))
       ->capture_default_str();
+  cmd->add_option("--imu-record", o.imu_record,
+                  "The capsule replays this recorded IMU file (thesis or ridanet format) instead "
+                  "of its sensor model (no truth, so no azimuth error in the summary)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--rate-hz", o.rate_hz,
                   "Samples per second over the radio (overrides the scenario's)");
   cmd->add_option("--alignment-s", o.alignment_s, "Navigator: static data for the coarse alignment")

@@ -57,6 +57,7 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
   capsule.argv.insert(capsule.argv.end(),
                       {"--imu", o.imu, "--rate-hz", fmt::format("{}", o.sample_rate_hz),
                        "--encoding", o.encoding, "--seed", std::to_string(o.seed)});
+  if (!o.imu_record.empty()) capsule.argv.insert(capsule.argv.end(), {"--record", o.imu_record});
   ChildSpec navigator{"navigator", common("ridanet-navigator", proc + 2), log("navigator")};
   navigator.argv.insert(navigator.argv.end(),
                         {"--key", o.key_file, "--imu", o.imu, "--alignment-s",

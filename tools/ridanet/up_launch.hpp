@@ -37,6 +37,7 @@ struct LaunchOptions {
   double rida_duration_s = 60.0;
   bool no_rotation = false;
   std::string key_file;
+  std::string imu_record;  // the capsule replays this file instead of its sensor model
 };
 
 // The vendor of the process with this index: alternating for mixed.

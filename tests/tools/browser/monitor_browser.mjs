@@ -79,7 +79,7 @@ let browser;
 try {
   const runDir = path.join(OUT, "run");
   const up = start("up", [path.join(BIN, "ridanet"), "up", "--stations", "5", "--spacing-m", "27.42",
-    "--pipe-id-mm", "108.6", "--rate-hz", "5", "--duration", BENCH ? "900" : "60",
+    "--pipe-id-mm", "108.6", "--source", "synthetic", "--rate-hz", "5", "--duration", BENCH ? "900" : "60",
     "--run-dir", runDir, "--quiet", "--monitor", `127.0.0.1:${PORT}`]);
   start("nav_publisher", [PUBLISHER, "--rate-hz", "10", "--duration", BENCH ? "900" : "60",
     "--reject-after-s", "3"]);
