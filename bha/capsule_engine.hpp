@@ -26,8 +26,8 @@ namespace ridanet::bha {
 
 struct CapsuleEngineConfig {
   uint32_t capsule_id = 1;
-  nav::CapsuleSensorConfig sensor;  // its sample_rate_hz is the sensor rate
-  double output_rate_hz = 5.0;      // what crosses the radio
+  nav::CapsuleSensorConfig sensor;   // its sample_rate_hz is the sensor rate
+  double output_rate_hz = 5.0;       // what crosses the radio
   relay::PacketFormat radio_format;  // the packet's encoding, for quantisation
 };
 
@@ -63,7 +63,8 @@ class CapsuleEngine {
   [[nodiscard]] uint32_t next_sequence() const { return next_sequence_; }
 
  private:
-  CapsuleStep finish_step(uint64_t t_ns, const nav::ImuMeasurement& m, const nav::TableTruth& truth);
+  CapsuleStep finish_step(uint64_t t_ns, const nav::ImuMeasurement& m,
+                          const nav::TableTruth& truth);
 
   CapsuleEngineConfig config_;
   int n_;

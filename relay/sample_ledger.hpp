@@ -46,8 +46,8 @@ class SampleLedger {
   [[nodiscard]] std::optional<std::uint32_t> highest() const { return highest_; }
 
  private:
-  std::vector<bool> delivered_;      // index = sequence
-  std::vector<TimeNs> time_;         // sample time, when known (delivered), else estimated
+  std::vector<bool> delivered_;  // index = sequence
+  std::vector<TimeNs> time_;     // sample time, when known (delivered), else estimated
   std::optional<std::uint32_t> highest_;
   std::uint64_t delivered_count_ = 0;
   std::uint64_t backfill_count_ = 0;

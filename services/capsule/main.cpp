@@ -108,14 +108,16 @@ bha::CapsuleEngineConfig engine_config(const Options& o, const relay::PacketForm
   s.sample_rate_hz = nav::kThesisSampleRate_hz;
   s.latitude_rad = o.lat_deg * kDeg;
   s.height_m = o.height_m;
-  s.base_dcm_nb =
-      nav::dcm_nb_from_roll_pitch_azimuth(o.roll_deg * kDeg, o.pitch_deg * kDeg, o.azimuth_deg * kDeg);
+  s.base_dcm_nb = nav::dcm_nb_from_roll_pitch_azimuth(o.roll_deg * kDeg, o.pitch_deg * kDeg,
+                                                      o.azimuth_deg * kDeg);
   s.seed = o.seed;
   // The lab's field: IGRF-13 dipole intensity and dip, the thesis' declination (§3.1.4).
-  const Eigen::Vector3d dipole = nav::dipole_field_ned_ut(s.latitude_rad, o.lon_deg * kDeg, o.height_m);
+  const Eigen::Vector3d dipole =
+      nav::dipole_field_ned_ut(s.latitude_rad, o.lon_deg * kDeg, o.height_m);
   nav::MagnetometerConfig mag;
   mag.field_ned_ut = nav::field_ned_from_declination_inclination(
-      dipole.norm(), o.declination_deg * kDeg, std::atan2(dipole.z(), std::hypot(dipole.x(), dipole.y())));
+      dipole.norm(), o.declination_deg * kDeg,
+      std::atan2(dipole.z(), std::hypot(dipole.x(), dipole.y())));
   mag.params.noise_ut = s.preset.mag_noise_ut;
   mag.params.lsb_ut = s.preset.mag_lsb_ut;
   s.magnetometer = mag;
@@ -125,7 +127,8 @@ bha::CapsuleEngineConfig engine_config(const Options& o, const relay::PacketForm
 int run(const Options& o, kit::ServiceRun& svc) {
   const auto enc = relay::parse_sample_encoding(o.encoding);
   if (!enc) {
-    fmt::print(stderr, "ridanet-capsule: --encoding '{}': use adis16488a-16, adis16488a-32 or float32\n",
+    fmt::print(stderr,
+               "ridanet-capsule: --encoding '{}': use adis16488a-16, adis16488a-32 or float32\n",
                o.encoding);
     return 2;
   }
@@ -138,9 +141,7 @@ int run(const Options& o, kit::ServiceRun& svc) {
   // Resume after the last output sample the card holds (a restart after kill -9).
   std::optional<uint32_t> last;
   bha::SampleLogReader(log_path).visit(
-      {[&](const ImuSample& s, uint64_t) {
-         last = std::max(last.value_or(0), s.sequence_number);
-       },
+      {[&](const ImuSample& s, uint64_t) { last = std::max(last.value_or(0), s.sequence_number); },
        {},
        {}});
   const uint32_t first_sequence = last ? *last + 1 : 0;

@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -29,8 +29,8 @@ class LatestByKey {
     Clock::time_point arrived{};
     double interval_s = 0.0;  // smoothed time between this key's reports (0 until two)
     uint64_t count = 0;
-    double age_s = 0.0;       // at snapshot time
-    bool silent = false;      // at snapshot time
+    double age_s = 0.0;   // at snapshot time
+    bool silent = false;  // at snapshot time
   };
 
   explicit LatestByKey(KeyOf key_of) : key_of_(std::move(key_of)) {}
@@ -116,8 +116,7 @@ class LatestByKey {
       lk.unlock();
       if (pred()) return true;
       lk.lock();
-      if (generation_ == seen &&
-          !cv_.wait_until(lk, deadline, [&] { return generation_ != seen; }))
+      if (generation_ == seen && !cv_.wait_until(lk, deadline, [&] { return generation_ != seen; }))
         break;
       if (Clock::now() >= deadline) break;
     }

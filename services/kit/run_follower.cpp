@@ -41,8 +41,9 @@ std::optional<ModelClock> RunFollower::wait_for_start(const std::atomic<bool>& s
   for (;;) {
     if (idle) idle();
     std::unique_lock lk(mu_);
-    cv_.wait_for(lk, idle_period,
-                 [&] { return stop.load() || (latest_ && latest_->state != RunState::RUN_WAITING); });
+    cv_.wait_for(lk, idle_period, [&] {
+      return stop.load() || (latest_ && latest_->state != RunState::RUN_WAITING);
+    });
     if (stop) return std::nullopt;
     if (latest_ && latest_->state == RunState::RUN_STOPPING) return std::nullopt;
     if (latest_ && latest_->state == RunState::RUN_RUNNING)

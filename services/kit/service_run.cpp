@@ -22,8 +22,7 @@ ServiceRun::ServiceRun(std::string name) : name_(std::move(name)) {}
 void ServiceRun::start(const ServiceOptions& o) {
   opt_ = o;
   const auto vendor = bus::parse_vendor(o.dds);
-  if (!vendor)
-    throw std::invalid_argument("--dds '" + o.dds + "': use cyclonedds or fastdds");
+  if (!vendor) throw std::invalid_argument("--dds '" + o.dds + "': use cyclonedds or fastdds");
   participant_ = bus::Participant::create(*vendor, o.domain);
   follower_ = std::make_unique<RunFollower>(*participant_, o.run_id, [this] { wake(); });
   signals_.on_stop([this](int) { request_stop(); });
@@ -45,8 +44,8 @@ bool ServiceRun::stopping() const {
 
 bool ServiceRun::sleep_until(int64_t mono_ns) {
   std::unique_lock lk(mu_);
-  const auto deadline =
-      std::chrono::steady_clock::time_point(std::chrono::nanoseconds(std::min(mono_ns, end_mono_ns_)));
+  const auto deadline = std::chrono::steady_clock::time_point(
+      std::chrono::nanoseconds(std::min(mono_ns, end_mono_ns_)));
   const bool r = cv_.wait_until(lk, deadline, [&] { return woken_ || stop_.load(); });
   woken_ = false;
   return r;

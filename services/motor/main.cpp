@@ -13,8 +13,8 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <mutex>
+#include <optional>
 
 #include "bha/command_auth.hpp"
 #include "bha/stepper_motor.hpp"
@@ -61,10 +61,11 @@ int run(const Options& o, kit::ServiceRun& svc) {
   const auto counter_path = dir / "motor.last_command";
   const auto last_accepted = load_last_accepted(counter_path);
   if (last_accepted)
-    fmt::print(stderr, "ridanet-motor: commands must be newer than {} (accepted before a restart)\n",
+    fmt::print(stderr,
+               "ridanet-motor: commands must be newer than {} (accepted before a restart)\n",
                *last_accepted);
-  bha::CommandVerifier verifier(bha::load_command_key_file(key_path), o.motor_id, bha::MotorLimits{},
-                                last_accepted);
+  bha::CommandVerifier verifier(bha::load_command_key_file(key_path), o.motor_id,
+                                bha::MotorLimits{}, last_accepted);
   bha::StepperMotor motor;
   auto& p = svc.participant();
   std::mutex mu;
@@ -134,7 +135,8 @@ int run(const Options& o, kit::ServiceRun& svc) {
     // The encoder up to now (no later: the capsule reads it as the shaft's present).
     while (instant_ns(k) <= now) {
       const int64_t t = instant_ns(k);
-      auto e = motor.encoder_sample(t, static_cast<int64_t>(1e9 / kEncoderRate_hz), o.motor_id, seq++);
+      auto e =
+          motor.encoder_sample(t, static_cast<int64_t>(1e9 / kEncoderRate_hz), o.motor_id, seq++);
       const auto st = motor.state_at(t);
       e.angle_rad = st.angle_rad;
       e.rate_radps = st.rate_radps;
@@ -146,8 +148,8 @@ int run(const Options& o, kit::ServiceRun& svc) {
     svc.sleep_until(std::min(clock->monotonic_for(instant_ns(k)), next_status_mono));
   }
   const auto& c = verifier.counts();
-  fmt::print(stderr, "ridanet-motor: accepted {}, rejected auth {} replay {} range {}\n", c.accepted,
-             c.rejected_auth, c.rejected_replay, c.rejected_range);
+  fmt::print(stderr, "ridanet-motor: accepted {}, rejected auth {} replay {} range {}\n",
+             c.accepted, c.rejected_auth, c.rejected_replay, c.rejected_range);
   return 0;
 }
 

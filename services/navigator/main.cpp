@@ -18,9 +18,9 @@
 
 #include "bha/command_auth.hpp"
 #include "bha/imu_flags.hpp"
+#include "nav/imu_preset.hpp"
 #include "nav/imu_simulator.hpp"
 #include "nav/increment_csv.hpp"
-#include "nav/imu_preset.hpp"
 #include "nav/online_navigator.hpp"
 #include "nav/online_navigator_preset.hpp"
 #include "services/kit/endpoints.hpp"
@@ -35,7 +35,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 struct Options {
   kit::ServiceOptions service;
   std::string run_dir = ".";
-  std::string key_file;  // default RUN_DIR/motor.key
+  std::string key_file;          // default RUN_DIR/motor.key
   std::string imu = "memsense";  // the sensor the filter is tuned to
   uint32_t capsule_id = 1;
   uint32_t motor_id = 1;
@@ -137,7 +137,8 @@ class SequenceOrder {
     std::optional<double> enc;
     if (auto e = encoder_.find(it->first); e != encoder_.end()) enc = e->second;
     // An encoder count was latched with it: wait for it as for a gap.
-    if (!enc && (s.flags & bha::kImuFlagEncoderLatched) != 0 && mono - it->second.arrived_mono < hold_ns)
+    if (!enc && (s.flags & bha::kImuFlagEncoderLatched) != 0 &&
+        mono - it->second.arrived_mono < hold_ns)
       return std::nullopt;
     nav::IncrementRow row;
     row.seq = it->first;
@@ -187,7 +188,9 @@ class SequenceOrder {
 nlohmann::json quantiles(std::vector<double> v) {
   if (v.empty()) return nullptr;
   std::sort(v.begin(), v.end());
-  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
+  const auto at = [&](double q) {
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+  };
   return {{"p50", at(0.5)}, {"p99", at(0.99)}, {"max", v.back()}, {"count", v.size()}};
 }
 
@@ -242,7 +245,8 @@ int run(const Options& o, kit::ServiceRun& svc) {
     st.sigma_inc_rad = sv.inclination_sigma_rad;
     st.sigma_azi_rad = sv.azimuth_sigma_rad;
     survey_out.write(st);
-    fmt::print(stderr, "navigator: survey {} at md {:.1f} m: inc {:.3f} ± {:.3f}°, azi {:.3f} ± {:.3f}°\n",
+    fmt::print(stderr,
+               "navigator: survey {} at md {:.1f} m: inc {:.3f} ± {:.3f}°, azi {:.3f} ± {:.3f}°\n",
                st.station_index, st.md_m, st.inc_rad / kDeg, st.sigma_inc_rad / kDeg,
                st.azi_rad / kDeg, st.sigma_azi_rad / kDeg);
   };
@@ -258,8 +262,8 @@ int run(const Options& o, kit::ServiceRun& svc) {
         MotorCommand c;
         c.motor_id = o.motor_id;
         // Strictly increasing within the run, also across a navigator restart.
-        command_id = std::max<uint32_t>(command_id + 1,
-                                        static_cast<uint32_t>(std::max<int64_t>(1, clock->now() / 10'000'000)));
+        command_id = std::max<uint32_t>(
+            command_id + 1, static_cast<uint32_t>(std::max<int64_t>(1, clock->now() / 10'000'000)));
         c.command_id = command_id;
         c.mode = MotorMode::MOTOR_CONSTANT_RATE;
         c.rate_radps = step.rotation->rate_radps;
@@ -268,9 +272,11 @@ int run(const Options& o, kit::ServiceRun& svc) {
         bha::sign_command(key, c);
         cmd_out.write(c);
         ++commands;
-        fmt::print(stderr, "navigator: stop {} static for {:.0f} s: R-IDA command {} ({:.2f} °/s for {:.0f} s)\n",
-                   step.rotation->stop_index, o.rida_after_static_s, c.command_id,
-                   c.rate_radps / kDeg, c.duration_s);
+        fmt::print(
+            stderr,
+            "navigator: stop {} static for {:.0f} s: R-IDA command {} ({:.2f} °/s for {:.0f} s)\n",
+            step.rotation->stop_index, o.rida_after_static_s, c.command_id, c.rate_radps / kDeg,
+            c.duration_s);
       }
     }
     const int64_t now_mono = kit::monotonic_ns();
@@ -279,7 +285,8 @@ int run(const Options& o, kit::ServiceRun& svc) {
         const auto state = to_wire(navigator, o.capsule_id);
         nav_out.write(state);
         ++nav_published;
-        age_ms.push_back(static_cast<double>(clock->now() - static_cast<int64_t>(state.time_ns)) * 1e-6);
+        age_ms.push_back(static_cast<double>(clock->now() - static_cast<int64_t>(state.time_ns)) *
+                         1e-6);
       }
       next_nav_mono = now_mono + nav_period;
     }
@@ -327,10 +334,12 @@ int run(const Options& o, kit::ServiceRun& svc) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"ridanet-navigator: the surface navigator (alignment, ESKF with ZUPT / R-IDA, surveys)"};
+  CLI::App app{
+      "ridanet-navigator: the surface navigator (alignment, ESKF with ZUPT / R-IDA, surveys)"};
   Options o;
   kit::add_service_options(app, o.service);
-  app.add_option("--run-dir", o.run_dir, "Run folder: navigator-input.csv and navigator.json go here")
+  app.add_option("--run-dir", o.run_dir,
+                 "Run folder: navigator-input.csv and navigator.json go here")
       ->capture_default_str();
   app.add_option("--key", o.key_file, "Command key file (default: RUN_DIR/motor.key)");
   app.add_option("--imu", o.imu, "The capsule's sensor preset, which the filter is tuned to")
@@ -355,7 +364,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-rotation", o.no_rotation, "Never command a rotation (ZUPT only)");
   app.add_option("--nav-rate-hz", o.nav_rate_hz, "surface/nav_state rate (real time)")
       ->capture_default_str();
-  app.add_option("--hold-s", o.hold_s, "How long a gap is waited for before it is bridged (model s)")
+  app.add_option("--hold-s", o.hold_s,
+                 "How long a gap is waited for before it is bridged (model s)")
       ->capture_default_str();
   app.add_option("--md-m", o.md_m, "Measured depth of the surveys")->capture_default_str();
   CLI11_PARSE(app, argc, argv);

@@ -76,8 +76,9 @@ std::optional<int32_t> BhaBridge::encoder_counts_at(uint64_t t_ns) const {
   if (before && after && after->sample_time_ns > before->sample_time_ns) {
     const double f = static_cast<double>(t_ns - before->sample_time_ns) /
                      static_cast<double>(after->sample_time_ns - before->sample_time_ns);
-    return static_cast<int32_t>(std::floor(static_cast<double>(before->counts) +
-                                           f * static_cast<double>(after->counts - before->counts)));
+    return static_cast<int32_t>(
+        std::floor(static_cast<double>(before->counts) +
+                   f * static_cast<double>(after->counts - before->counts)));
   }
   if (before && after) return static_cast<int32_t>(before->counts);
   const EncoderSample& e = before ? *before : encoder_history_.front();

@@ -24,7 +24,7 @@ namespace ridanet::station {
 struct BridgeParams {
   uint32_t capsule_id = 1;  // IMU stream id (< 0x80)
   uint32_t motor_id = 1;
-  relay::PacketFormat format;          // encoding; the encoder field is added when a motor runs
+  relay::PacketFormat format;            // encoding; the encoder field is added when a motor runs
   std::size_t max_payload_octets = 100;  // XBee RF payload limit (radio preset)
   double status_period_s = 1.0;          // motor status goes up at least this often (model s)
 };

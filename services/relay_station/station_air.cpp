@@ -11,8 +11,7 @@
 namespace ridanet::station {
 namespace {
 
-constexpr int64_t kKeepaliveAfterNs =
-    std::chrono::nanoseconds(topics::kStationLease).count() / 3;
+constexpr int64_t kKeepaliveAfterNs = std::chrono::nanoseconds(topics::kStationLease).count() / 3;
 
 }  // namespace
 
@@ -53,8 +52,8 @@ StationAir::StationAir(bus::Participant& p, const relay::StationConfig& cfg, Doo
     note(s.last_publication_handle, 0, s.alive_count_change);
   };
   // Handlers in place before the reader exists: local writers match while it is created.
-  ear_ = std::make_unique<bus::Reader<RadioFrame>>(p.reader<RadioFrame>(
-      topics::kAir, topics::air_qos().in_partitions(heard), std::move(hs)));
+  ear_ = std::make_unique<bus::Reader<RadioFrame>>(
+      p.reader<RadioFrame>(topics::kAir, topics::air_qos().in_partitions(heard), std::move(hs)));
 }
 
 void StationAir::transmit(const relay::AirFrame& f) {

@@ -95,8 +95,8 @@ struct StationHost::Impl {
       case Source::synthetic: {
         if (bha) return std::make_unique<SyntheticLoadBha>(opt.stream);
         if (!surface) return nullptr;
-        const double loss_timeout_s =
-            std::max(opt.loss_timeout_s, opt.loss_timeout_per_hop_s * static_cast<double>(cfg.index));
+        const double loss_timeout_s = std::max(
+            opt.loss_timeout_s, opt.loss_timeout_per_hop_s * static_cast<double>(cfg.index));
         return std::make_unique<SyntheticLoadSurface>(p, opt.stream, loss_timeout_s);
       }
       case Source::capsule: {
@@ -180,7 +180,8 @@ struct StationHost::Impl {
 
   // 1. Until the start: report (neighbours heard is what the launcher waits on), keep alive.
   std::optional<ModelClock> wait_for_start() {
-    if (opt.autostart_after_s >= 0.0) return kit::autostart_clock(opt.autostart_after_s, opt.time_scale);
+    if (opt.autostart_after_s >= 0.0)
+      return kit::autostart_clock(opt.autostart_after_s, opt.time_scale);
     const auto period = static_cast<int64_t>(opt.stats_period_s * 1e9);
     int64_t next_stats = 0;
     for (;;) {

@@ -165,7 +165,8 @@ void SurfaceBridge::publish(relay::TimeNs now_ns) {
   s.undetected_corrupted = 0;  // not knowable here: `ridanet verify` checks against the log
   s.duplicates = st.duplicates;
   s.offered_bps = params_.offered_bps;
-  const double elapsed_s = first_arrival_ns_ >= 0 && now_ns > 0 ? static_cast<double>(now_ns) * 1e-9 : 0.0;
+  const double elapsed_s =
+      first_arrival_ns_ >= 0 && now_ns > 0 ? static_cast<double>(now_ns) * 1e-9 : 0.0;
   s.goodput_bps = elapsed_s > 0 ? static_cast<double>(delivered_octets_ * 8) / elapsed_s : 0.0;
   s.latency_p50_ms = st.latency.p50_ms;
   s.latency_p99_ms = st.latency.p99_ms;
@@ -180,10 +181,9 @@ void SurfaceBridge::log_final(relay::TimeNs now_ns) {
              "surface bridge at {:.3f} s: samples known sent {} delivered {} (backfill {}) "
              "missing {} duplicates {}; packets ok {} bad {}; motor status {}; backfill "
              "requests {}; latency p50 {:.2f} p99 {:.2f} max {:.2f} ms\n",
-             static_cast<double>(now_ns) * 1e-9, st.known_sent, st.delivered,
-             st.delivered_backfill, st.missing, st.duplicates, packets_ok_, packets_bad_crc_,
-             statuses_, backfill_requests_, st.latency.p50_ms, st.latency.p99_ms,
-             st.latency.max_ms);
+             static_cast<double>(now_ns) * 1e-9, st.known_sent, st.delivered, st.delivered_backfill,
+             st.missing, st.duplicates, packets_ok_, packets_bad_crc_, statuses_,
+             backfill_requests_, st.latency.p50_ms, st.latency.p99_ms, st.latency.max_ms);
 }
 
 }  // namespace ridanet::station

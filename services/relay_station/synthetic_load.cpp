@@ -19,7 +19,8 @@ void SyntheticLoadBha::poll(relay::TimeNs now_ns, relay::Station& engine) {
   if (!source_) return;
   // A packet enters the radio at its ready time, as in the virtual air, not when the loop
   // woke: the loop's lag must not add to the latency the surface measures.
-  while (auto pkt = source_->poll(now_ns)) engine.submit_uplink(pkt->ready_ns, std::move(pkt->bytes));
+  while (auto pkt = source_->poll(now_ns))
+    engine.submit_uplink(pkt->ready_ns, std::move(pkt->bytes));
 }
 
 relay::TimeNs SyntheticLoadBha::next_due_ns() const {

@@ -40,13 +40,31 @@ fs::path fresh_dir(const std::string& name) {
 // 5 s and commanding a 10 s R-IDA rotation once the stop has been static for 8 s.
 std::vector<std::string> up_args(const fs::path& dir, const std::string& dds, double duration_s,
                                  std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {kRidanet,      "up",         "--stations",      "3",
-                                "--spacing-m", "27.42",      "--pipe-id-mm",    "108.6",
-                                "--source",    "capsule",    "--dds",           dds,
-                                "--duration",  std::to_string(duration_s),
-                                "--alignment-s", "5",        "--rida-after-s",  "8",
-                                "--rida-duration-s", "10",   "--run-dir",       (dir / "run").string(),
-                                "--summary",   (dir / "summary.json").string(), "--quiet"};
+  std::vector<std::string> a = {kRidanet,
+                                "up",
+                                "--stations",
+                                "3",
+                                "--spacing-m",
+                                "27.42",
+                                "--pipe-id-mm",
+                                "108.6",
+                                "--source",
+                                "capsule",
+                                "--dds",
+                                dds,
+                                "--duration",
+                                std::to_string(duration_s),
+                                "--alignment-s",
+                                "5",
+                                "--rida-after-s",
+                                "8",
+                                "--rida-duration-s",
+                                "10",
+                                "--run-dir",
+                                (dir / "run").string(),
+                                "--summary",
+                                (dir / "summary.json").string(),
+                                "--quiet"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -114,7 +132,8 @@ TEST_P(WholeSystem, DeliversTheCapsulesSamplesAndNavigatesLikeTheOfflineReplay) 
   EXPECT_EQ(v.at("mismatched").get<uint64_t>(), 0u) << v.dump(2);
   // 30 s at 5 Hz: ~150 output samples; the last may still be on its way at the stop.
   EXPECT_GE(v.at("capsule_samples").get<uint64_t>(), 140u) << v.dump(2);
-  EXPECT_GE(v.at("matched").get<uint64_t>(), v.at("capsule_samples").get<uint64_t>() - 3) << v.dump(2);
+  EXPECT_GE(v.at("matched").get<uint64_t>(), v.at("capsule_samples").get<uint64_t>() - 3)
+      << v.dump(2);
   EXPECT_EQ(v.at("duplicates").get<uint64_t>(), 0u);
   EXPECT_EQ(j.at("verify").at("mismatched").get<uint64_t>(), 0u);
   // The navigator: one stop, one signed R-IDA command, accepted.
@@ -196,7 +215,8 @@ TEST(WholeSystemFaults, CapsuleKilledAndRestartedLosesNothingLogged) {
   ASSERT_FALSE(capsule.is_null());
   ASSERT_EQ(::kill(capsule["pid"].get<pid_t>(), SIGKILL), 0);
   ChildProcess again(argv_of(capsule), (dir / "capsule-restarted.log").string());
-  ASSERT_TRUE(delivered.wait_sequence(60, 60s)) << slurp_file((dir / "capsule-restarted.log").string());
+  ASSERT_TRUE(delivered.wait_sequence(60, 60s))
+      << slurp_file((dir / "capsule-restarted.log").string());
   const auto j = finish(up, dir);
   EXPECT_TRUE(again.wait_exit(10s)) << "the restarted capsule did not end with the run";
   const auto v = verify(run);

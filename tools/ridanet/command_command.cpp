@@ -41,7 +41,8 @@ struct CommandOptions {
 void run(const CommandOptions& o) {
   const fs::path dir(o.run_dir);
   if (!fs::is_directory(dir)) {
-    fmt::print(stderr, "ridanet command: {}: not a run folder (give the folder `ridanet up` wrote)\n",
+    fmt::print(stderr,
+               "ridanet command: {}: not a run folder (give the folder `ridanet up` wrote)\n",
                o.run_dir);
     throw Exit{2};
   }
@@ -68,18 +69,23 @@ void run(const CommandOptions& o) {
   auto cmd_out = kit::open_writer(*p, topics::surface_motor_cmd);
   // The surface relay must hear us before we speak (reliable, but not transient).
   if (!cmd_out.wait_for_readers(1, steady_clock::now() + seconds(10))) {
-    fmt::print(stderr, "ridanet command: no surface relay reads surface/motor_cmd on domain {} ({}); "
-                       "is the string running?\n", o.domain, o.dds);
+    fmt::print(stderr,
+               "ridanet command: no surface relay reads surface/motor_cmd on domain {} ({}); "
+               "is the string running?\n",
+               o.domain, o.dds);
     throw Exit{1};
   }
   // The motor's last status tells which command id comes next (ids must increase).
-  status.wait_until([&] { return status.get(o.motor_id).has_value(); }, steady_clock::now() + seconds(3));
+  status.wait_until([&] { return status.get(o.motor_id).has_value(); },
+                    steady_clock::now() + seconds(3));
   const auto before = status.get(o.motor_id);
   MotorCommand c;
   c.motor_id = o.motor_id;
   const auto wall_cs = static_cast<uint32_t>(
-      duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count() / 10 % 2000000000);
-  c.command_id = o.command_id.value_or(std::max(before ? before->last_command_id + 1 : 1u, wall_cs));
+      duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count() / 10 %
+      2000000000);
+  c.command_id =
+      o.command_id.value_or(std::max(before ? before->last_command_id + 1 : 1u, wall_cs));
   c.mode = o.rate_dps == 0.0 ? MotorMode::MOTOR_STOP : MotorMode::MOTOR_CONSTANT_RATE;
   c.rate_radps = o.rate_dps * kDeg;
   c.duration_s = o.duration_s;
@@ -117,7 +123,8 @@ void run(const CommandOptions& o) {
                motor_verdict_name(s.last_verdict));
     throw Exit{1};
   }
-  fmt::print("command {} accepted by motor {}: {}\n", c.command_id, o.motor_id, render_motor_line(s));
+  fmt::print("command {} accepted by motor {}: {}\n", c.command_id, o.motor_id,
+             render_motor_line(s));
 }
 
 }  // namespace
@@ -130,7 +137,8 @@ void add_command_command(CLI::App& app) {
   cmd->add_option("action", o.action, "rida: rotate at --rate-dps for --duration-s (0 °/s: stop)")
       ->required()
       ->check(CLI::IsMember({"rida"}));
-  cmd->add_option("--rate-dps", o.rate_dps, "Rotation rate (thesis R-IDA: 281.25)")->capture_default_str();
+  cmd->add_option("--rate-dps", o.rate_dps, "Rotation rate (thesis R-IDA: 281.25)")
+      ->capture_default_str();
   cmd->add_option("--duration-s", o.duration_s, "Rotation length")->capture_default_str();
   cmd->add_option("--key", o.key_file, "Key file (default: the run's own motor.key)");
   cmd->add_option("--dds", o.dds, "cyclonedds|fastdds")->capture_default_str();

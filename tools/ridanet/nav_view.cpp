@@ -12,9 +12,10 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 std::string render_survey_line(const std::vector<SurveyStation>& surveys) {
   if (surveys.empty()) return {};
   const auto& s = surveys.back();
-  return fmt::format("survey   #{} md {:.1f} m  inc {:.3f} ± {:.3f}°  azi {:.2f} ± {:.2f}°  ({} so far)",
-                     s.station_index, s.md_m, s.inc_rad / kDeg, s.sigma_inc_rad / kDeg,
-                     s.azi_rad / kDeg, s.sigma_azi_rad / kDeg, surveys.size());
+  return fmt::format(
+      "survey   #{} md {:.1f} m  inc {:.3f} ± {:.3f}°  azi {:.2f} ± {:.2f}°  ({} so far)",
+      s.station_index, s.md_m, s.inc_rad / kDeg, s.sigma_inc_rad / kDeg, s.azi_rad / kDeg,
+      s.sigma_azi_rad / kDeg, surveys.size());
 }
 
 std::string render_motor_line(const std::optional<MotorStatus>& m) {

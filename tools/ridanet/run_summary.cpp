@@ -54,8 +54,11 @@ void add_capsule_blocks(nlohmann::json& j, const RunWatch& watch,
     }
   }
   j["nav"] = nav;
-  nlohmann::json motor = {{"accepted", 0}, {"rejected_auth", 0}, {"rejected_replay", 0},
-                          {"rejected_range", 0}, {"status_seen", false}};
+  nlohmann::json motor = {{"accepted", 0},
+                          {"rejected_auth", 0},
+                          {"rejected_replay", 0},
+                          {"rejected_range", 0},
+                          {"status_seen", false}};
   if (auto v = watch.motor.samples(); !v.empty()) {
     const auto& m = v.front();
     motor = {{"accepted", m.accepted},

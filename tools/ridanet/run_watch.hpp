@@ -30,7 +30,8 @@ class RunWatch {
   // Stations 0..n-1 that hear all their neighbours.
   std::size_t ready(std::size_t n) const;
   // True when each of stations 0..n-1 reported after `since` (steady clock).
-  bool all_reported_since(std::size_t n, kit::LatestByKey<StationStats>::Clock::time_point since) const;
+  bool all_reported_since(std::size_t n,
+                          kit::LatestByKey<StationStats>::Clock::time_point since) const;
   std::vector<StationView> station_views() const;
   std::vector<StreamStats> stream_list() const { return streams.samples(); }
 

@@ -74,7 +74,7 @@ struct UpOptions {
   double rida_duration_s = 60.0;
   bool no_rotation = false;
   std::string imu_record;  // the capsule replays a recorded file instead of its sensor model
-  std::string monitor;  // --monitor ADDR:PORT: serve ridanet monitor's page during the run
+  std::string monitor;     // --monitor ADDR:PORT: serve ridanet monitor's page during the run
 };
 
 std::string self_dir() {
@@ -136,8 +136,9 @@ void write_summary(const UpOptions& o, const fs::path& dir, const nlohmann::json
 void run_up_virtual(const UpOptions& o, const relay::Scenario& s, const relay::ChainBudget& budget,
                     const fs::path& dir, double duration_s) {
   if (o.source != "synthetic") {
-    fmt::print(stderr, "ridanet up: --air virtual needs --source synthetic (the virtual air "
-                       "carries the radio-only load, not the capsule's processes)\n");
+    fmt::print(stderr,
+               "ridanet up: --air virtual needs --source synthetic (the virtual air "
+               "carries the radio-only load, not the capsule's processes)\n");
     throw Exit{2};
   }
   if (!o.quiet)
@@ -236,7 +237,8 @@ void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& g
   lo.domain = o.domain;
   lo.run_id = run_id;
   const auto n = static_cast<std::size_t>(pl.scenario.stations);
-  lo.stations_per_process = o.stations_per_process > 0 ? o.stations_per_process : stations_per_process_for(n);
+  lo.stations_per_process =
+      o.stations_per_process > 0 ? o.stations_per_process : stations_per_process_for(n);
   lo.participant = o.participant;
   lo.seed = o.seed;
   lo.queue = o.queue;
@@ -263,7 +265,8 @@ void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& g
     procs.push_back(
         {{"name", c.spec.name}, {"pid", c.pid}, {"argv", c.spec.argv}, {"log", c.spec.log_path}});
   std::ofstream(pl.dir / "processes.json")
-      << nlohmann::json{{"run_id", run_id}, {"launcher_pid", getpid()}, {"processes", procs}}.dump(2)
+      << nlohmann::json{{"run_id", run_id}, {"launcher_pid", getpid()}, {"processes", procs}}.dump(
+             2)
       << "\n";
 }
 
@@ -273,7 +276,8 @@ double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessG
   const auto t_launch = steady_clock::now();
   const double timeout_s =
       o.match_timeout_s > 0 ? o.match_timeout_s : 30.0 + 0.2 * static_cast<double>(n);
-  const auto deadline = t_launch + duration_cast<steady_clock::duration>(duration<double>(timeout_s));
+  const auto deadline =
+      t_launch + duration_cast<steady_clock::duration>(duration<double>(timeout_s));
   std::size_t shown = SIZE_MAX;
   while (!interrupted) {
     const auto k = watch.ready(n);
@@ -387,7 +391,8 @@ void run_up(UpOptions& o) {
       }
       next_view += 1'000'000'000;
     }
-    watch.stations.wait_until([&] { return interrupted.load(); }, mono_tp(std::min(end, next_view)));
+    watch.stations.wait_until([&] { return interrupted.load(); },
+                              mono_tp(std::min(end, next_view)));
   }
 
   // Phase 5: stop. Stations freeze at the stop and keep repeating their final numbers; the
@@ -448,7 +453,8 @@ void run_up(UpOptions& o) {
   // CPU from launch (start-up included) over the run's wall time; RSS at the stop.
   j["process_usage"] = usage;
   if (capsule) add_capsule_blocks(j, watch, pl.dir);
-  const std::string summary_path = o.summary.empty() ? (pl.dir / "summary.json").string() : o.summary;
+  const std::string summary_path =
+      o.summary.empty() ? (pl.dir / "summary.json").string() : o.summary;
   write_summary(o, pl.dir, j);
   if (!o.quiet) {
     fmt::print("{}\n", live_text(watch, *web, static_cast<double>(stop_model) * 1e-9, capsule));

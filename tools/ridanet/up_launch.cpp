@@ -19,24 +19,17 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
   std::size_t proc = 0;
   for (std::size_t first = 0; first < n; first += per, ++proc) {
     const std::size_t last = std::min(n - 1, first + per - 1);
-    const std::string range = first == last ? std::to_string(first) : fmt::format("{}-{}", first, last);
+    const std::string range =
+        first == last ? std::to_string(first) : fmt::format("{}-{}", first, last);
     ChildSpec c;
     c.name = "relay-" + range;
-    c.argv = {o.bin_dir + "/ridanet-relay",
-              "--scenario", o.scenario_file,
-              "--stations", range,
-              "--dds", vendor_of(o.dds, proc),
-              "--domain", std::to_string(o.domain),
-              "--run-id", std::to_string(o.run_id),
-              "--source", o.source,
-              "--run-dir", o.run_dir,
-              "--seed", std::to_string(o.seed),
-              "--queue", std::to_string(o.queue),
-              "--stats-period-s", "0.5",
+    c.argv = {o.bin_dir + "/ridanet-relay", "--scenario", o.scenario_file, "--stations", range,
+              "--dds", vendor_of(o.dds, proc), "--domain", std::to_string(o.domain), "--run-id",
+              std::to_string(o.run_id), "--source", o.source, "--run-dir", o.run_dir, "--seed",
+              std::to_string(o.seed), "--queue", std::to_string(o.queue), "--stats-period-s", "0.5",
               // The relays learn the time scale from run control at the start; they are told it
               // here too so that slack given in real time converts to model time before the run.
-              "--time-scale", fmt::format("{}", o.time_scale),
-              "--participant", o.participant};
+              "--time-scale", fmt::format("{}", o.time_scale), "--participant", o.participant};
     if (o.fixed_routes) c.argv.emplace_back("--fixed-routes");
     if (o.guard_ms > 0) c.argv.insert(c.argv.end(), {"--guard-ms", fmt::format("{}", o.guard_ms)});
     if (o.ack_slack_ms >= 0)
@@ -47,9 +40,15 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
   if (o.source != "capsule") return out;
   // Services: the BHA's next to the BHA radio's vendor, crossing vendors in a mixed string.
   const auto common = [&](const std::string& bin, std::size_t index) {
-    return std::vector<std::string>{o.bin_dir + "/" + bin, "--dds", vendor_of(o.dds, index),
-                                    "--domain", std::to_string(o.domain), "--run-id",
-                                    std::to_string(o.run_id), "--run-dir", o.run_dir};
+    return std::vector<std::string>{o.bin_dir + "/" + bin,
+                                    "--dds",
+                                    vendor_of(o.dds, index),
+                                    "--domain",
+                                    std::to_string(o.domain),
+                                    "--run-id",
+                                    std::to_string(o.run_id),
+                                    "--run-dir",
+                                    o.run_dir};
   };
   ChildSpec motor{"motor", common("ridanet-motor", proc + 0), log("motor")};
   motor.argv.insert(motor.argv.end(), {"--key", o.key_file});
@@ -59,11 +58,11 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
                        "--encoding", o.encoding, "--seed", std::to_string(o.seed)});
   if (!o.imu_record.empty()) capsule.argv.insert(capsule.argv.end(), {"--record", o.imu_record});
   ChildSpec navigator{"navigator", common("ridanet-navigator", proc + 2), log("navigator")};
-  navigator.argv.insert(navigator.argv.end(),
-                        {"--key", o.key_file, "--imu", o.imu, "--alignment-s",
-                         fmt::format("{}", o.alignment_s),
-                         "--rida-after-s", fmt::format("{}", o.rida_after_s), "--rida-duration-s",
-                         fmt::format("{}", o.rida_duration_s)});
+  navigator.argv.insert(
+      navigator.argv.end(),
+      {"--key", o.key_file, "--imu", o.imu, "--alignment-s", fmt::format("{}", o.alignment_s),
+       "--rida-after-s", fmt::format("{}", o.rida_after_s), "--rida-duration-s",
+       fmt::format("{}", o.rida_duration_s)});
   if (o.no_rotation) navigator.argv.emplace_back("--no-rotation");
   out.push_back(std::move(motor));
   out.push_back(std::move(capsule));

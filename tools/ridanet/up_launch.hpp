@@ -13,7 +13,7 @@
 namespace ridanet::cli {
 
 struct LaunchOptions {
-  std::string bin_dir;   // where ridanet-relay and the services are
+  std::string bin_dir;  // where ridanet-relay and the services are
   std::string run_dir;
   std::string scenario_file;
   std::string dds = "cyclonedds";  // cyclonedds | fastdds | mixed

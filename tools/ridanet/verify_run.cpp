@@ -14,7 +14,9 @@ using bha::LogDamage;
 
 namespace {
 
-[[noreturn]] void throw_bad(const std::string& what) { throw VerifyInputError(what); }
+[[noreturn]] void throw_bad(const std::string& what) {
+  throw VerifyInputError(what);
+}
 
 // Reads one log through the visitor; a damaged middle or an undecodable record is bad input.
 LogInfo read_log(const fs::path& path, const bha::SampleVisitor& visitor) {
@@ -110,7 +112,6 @@ nlohmann::json verify_json(const VerifyReport& r) {
   j["ok"] = r.ok();
   return j;
 }
-
 
 VerifyReport verify_run(const fs::path& dir) {
   std::error_code ec;
