@@ -1,9 +1,7 @@
 // The latest sample of each key of a topic, with when it arrived and how often that key
-// reports: what every tool that watches a running string needs (ridanet up's live view and
-// start-up wait, ridanet measure, the monitor). DDS-free: the caller feeds it from a reader's
-// handler (any thread) and reads snapshots from its own. A key is silent when it has missed
-// about three of its own reports (its interval as observed, smoothed), so a killed station
-// shows within ~3 report periods whatever period the station was started with.
+// reports: what a tool that watches a running string needs (ridanet up's live view and start-up
+// wait, ridanet command). DDS-free: the caller feeds it from a reader's handler (any thread) and
+// reads snapshots from its own. A key is silent by the one rule of kit/report_arrivals.hpp.
 #pragma once
 
 #include <algorithm>
@@ -16,6 +14,8 @@
 #include <optional>
 #include <vector>
 
+#include "services/kit/report_arrivals.hpp"
+
 namespace ridanet::kit {
 
 template <class T, class Key = uint32_t>
@@ -27,6 +27,7 @@ class LatestByKey {
   struct Entry {
     T sample{};
     Clock::time_point arrived{};
+    ReportArrivals arrivals;
     double interval_s = 0.0;  // smoothed time between this key's reports (0 until two)
     uint64_t count = 0;
     double age_s = 0.0;   // at snapshot time
@@ -42,10 +43,8 @@ class LatestByKey {
       const auto now = Clock::now();
       auto [it, fresh] = entries_.try_emplace(key_of_(s));
       Entry& e = it->second;
-      if (!fresh && e.count > 0) {
-        const double dt = std::chrono::duration<double>(now - e.arrived).count();
-        e.interval_s = e.interval_s == 0.0 ? dt : 0.8 * e.interval_s + 0.2 * dt;
-      }
+      e.arrivals.heard(now);
+      e.interval_s = e.arrivals.interval_s();
       if (fresh) last_new_key_ = now;
       e.sample = s;
       e.arrived = now;
@@ -55,11 +54,6 @@ class LatestByKey {
     cv_.notify_all();
   }
 
-  // Silent after missing ~3 reports of its own interval, at least `floor_s`.
-  static double silent_after_s(double interval_s, double floor_s = 0.5) {
-    return interval_s > 0.0 ? std::max(floor_s, 3.0 * interval_s + 0.25) : 2.0;
-  }
-
   std::vector<Entry> snapshot() const {
     std::lock_guard lk(mu_);
     std::vector<Entry> out;
@@ -67,8 +61,8 @@ class LatestByKey {
     out.reserve(entries_.size());
     for (const auto& [k, e] : entries_) {
       Entry c = e;
-      c.age_s = std::chrono::duration<double>(now - e.arrived).count();
-      c.silent = c.age_s > silent_after_s(e.interval_s);
+      c.age_s = e.arrivals.age_s(now);
+      c.silent = e.arrivals.silent(now);
       out.push_back(std::move(c));
     }
     return out;

@@ -137,6 +137,17 @@ int main(int argc, char** argv) {
     opt.bridge.format = scenario.packing;
     opt.bridge.max_payload_octets = static_cast<std::size_t>(scenario.radio.max_rf_payload_bytes);
     opt.surface.capsule_id = opt.bridge.capsule_id;
+    {
+      // The capsule's nominal stream: one timed packet per as many samples as fit, at the
+      // scenario's sample rate (the bridge's packing, bha_bridge.cpp).
+      auto f = opt.bridge.format;
+      f.encoder = f.timed = true;
+      const auto per =
+          std::max<std::size_t>(1, relay::samples_per_packet(f, opt.bridge.max_payload_octets));
+      const double octets = static_cast<double>(f.header_octets() + per * f.sample_octets() +
+                                                relay::kImuPacketCrcOctets);
+      opt.surface.offered_bps = octets * 8.0 * opt.stream.sample_rate_hz / static_cast<double>(per);
+    }
     opt.surface.backfill_after_s =
         std::max(opt.surface.backfill_after_s,
                  opt.loss_timeout_per_hop_s * static_cast<double>(configs.size()));

@@ -2,6 +2,7 @@
 // Boost), torn tails at every byte offset, flipped bytes at the tail and in the middle, a file
 // that is not a log, a writer killed with SIGKILL while appending, and the sequence index.
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -240,25 +241,33 @@ TEST(RecordLog, MissingFileIsAnErrorNamingIt) {
 
 TEST(RecordLog, WriterKilledWhileAppendingLeavesAtMostATornTail) {
   const auto path = temp_path("killed");
+  // The child says on a pipe when it has written 2 MB, and goes on appending until killed.
+  int ready[2];
+  ASSERT_EQ(pipe(ready), 0);
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
+    close(ready[0]);
     RecordLogWriter log(path);
-    for (std::uint32_t i = 0;; ++i) log.append(1, 1, payload_of(i, 100 + i % 200));
+    bool told = false;
+    for (std::uint32_t i = 0;; ++i) {
+      const auto end = log.append(1, 1, payload_of(i, 100 + i % 200));
+      if (!told && end > 2'000'000) {
+        told = write(ready[1], "x", 1) == 1;
+      }
+    }
   }
+  close(ready[1]);
   struct KillOnExit {  // the child never outlives the test, whatever fails
     pid_t pid;
     ~KillOnExit() {
       if (pid > 0 && kill(pid, SIGKILL) == 0) waitpid(pid, nullptr, 0);
     }
   } guard{pid};
-  // Poll (with a deadline) until the child has written a good amount, then kill it mid-stream.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  std::error_code ec;
-  while (fs::file_size(path, ec) < 2'000'000 || ec) {
-    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "child wrote too little";
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  // Wait (with a deadline) until the child has written a good amount, then kill it mid-stream.
+  pollfd pfd{ready[0], POLLIN, 0};
+  ASSERT_EQ(poll(&pfd, 1, 20'000), 1) << "child wrote too little within 20 s";
+  close(ready[0]);
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);

@@ -23,7 +23,7 @@
 #include "tools/ridanet/measure_view.hpp"
 #include "tools/ridanet/monitor_service.hpp"
 #include "tools/ridanet/monitor_terminal.hpp"
-#include "tools/ridanet/station_liveness.hpp"
+#include "services/kit/report_arrivals.hpp"
 
 namespace ridanet::cli {
 namespace {
@@ -83,7 +83,7 @@ class Latest {
   std::map<uint32_t, StreamStats> streams_;
   struct Heard {
     StationStats stats;
-    ReportArrivals arrivals;
+    kit::ReportArrivals arrivals;
   };
   std::map<uint32_t, Heard> stations_;
   SteadyClock::time_point last_new_station_ = SteadyClock::now();

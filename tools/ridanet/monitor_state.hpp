@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "ridanet/types.hpp"
-#include "tools/ridanet/station_liveness.hpp"
+#include "services/kit/report_arrivals.hpp"
 
 namespace ridanet::cli {
 
@@ -86,7 +86,7 @@ class MonitorState {
  private:
   struct Station {
     StationStats stats;
-    ReportArrivals arrivals;
+    kit::ReportArrivals arrivals;
     bool lost = false;  // an alert was raised and it has not come back
     bool battery_alerted = false;
     // First report seen, for the charge rate in model time.

@@ -69,7 +69,7 @@ bool RunWatch::all_reported_since(std::size_t n,
 std::vector<StationView> RunWatch::station_views() const {
   std::vector<StationView> v;
   for (const auto& e : stations.snapshot())
-    v.push_back({e.sample, e.age_s, kit::LatestByKey<StationStats>::silent_after_s(e.interval_s)});
+    v.push_back({e.sample, e.age_s, e.arrivals.silent_after()});
   return v;
 }
 

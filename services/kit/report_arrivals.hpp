@@ -1,12 +1,13 @@
-// When a relay station counts as silent, from the arrival of its sim/station_stats reports
-// (wall clock of the observer). Shared by `ridanet measure` and `ridanet monitor` so both call a
-// station silent at the same moment (moved here from measure_command.cpp).
+// When a reporter (a relay station's sim/station_stats, or any keyed report) counts as silent,
+// from the arrival of its reports (wall clock of the observer). One rule for every tool that
+// watches a string (ridanet up, measure, monitor: kit/latest_by_key.hpp), so all call a station
+// silent at the same moment.
 #pragma once
 
 #include <algorithm>
 #include <chrono>
 
-namespace ridanet::cli {
+namespace ridanet::kit {
 
 // A station is silent after missing about three of its reports, but never later than
 // kSilentMax_s, so a killed relay shows within 2 s (issue 4), and never sooner than kSilentMin_s
@@ -51,4 +52,4 @@ class ReportArrivals {
   double interval_s_ = 0.0;  // 0 until two reports arrived
 };
 
-}  // namespace ridanet::cli
+}  // namespace ridanet::kit
