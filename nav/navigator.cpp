@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "nav/coarse_alignment.hpp"
+#include "nav/error_state_feedback.hpp"
 #include "nav/zupt_update.hpp"
 
 namespace ridanet::nav {
@@ -297,15 +298,8 @@ void Navigator::take_survey(double t) {
 }
 
 void Navigator::feed_back() {
-  const StateVector& x = filter_.x();
-  NavState& s = mech_->mutable_state();
-  s.vel_ned_mps -= x.segment<3>(kVelocity);
-  s.q_nb = (quat_from_rotvec(-x.segment<3>(kAttitude)) * s.q_nb).normalized();
-  accel_bias_ += x.segment<3>(kAccelBias);
-  gyro_bias_ += x.segment<3>(kGyroBias);
-  gyro_scale_z_ += x(kGyroScaleZ);
-  if (encoder_ref_.established()) encoder_ref_.correct(x(kSpinReference));
-  filter_.reset_error_state();
+  feed_back_error_state(filter_, mech_->mutable_state(), {accel_bias_, gyro_bias_, gyro_scale_z_},
+                        encoder_ref_);
 }
 
 NavOutput Navigator::output() const {

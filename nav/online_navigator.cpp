@@ -9,6 +9,7 @@
 
 #include "nav/coarse_alignment.hpp"
 #include "nav/earth.hpp"
+#include "nav/error_state_feedback.hpp"
 #include "nav/zupt_update.hpp"
 
 namespace ridanet::nav {
@@ -192,15 +193,8 @@ void OnlineNavigator::establish_reference(const std::optional<double>& encoder_r
 }
 
 void OnlineNavigator::feed_back() {
-  const StateVector& x = filter_.x();
-  NavState& s = mech_->mutable_state();
-  s.vel_ned_mps -= x.segment<3>(kVelocity);
-  s.q_nb = (quat_from_rotvec(-x.segment<3>(kAttitude)) * s.q_nb).normalized();
-  accel_bias_ += x.segment<3>(kAccelBias);
-  gyro_bias_ += x.segment<3>(kGyroBias);
-  gyro_scale_z_ += x(kGyroScaleZ);
-  if (encoder_ref_.established()) encoder_ref_.correct(x(kSpinReference));
-  filter_.reset_error_state();
+  feed_back_error_state(filter_, mech_->mutable_state(), {accel_bias_, gyro_bias_, gyro_scale_z_},
+                        encoder_ref_);
 }
 
 OnlineSurvey OnlineNavigator::snapshot(std::uint64_t time_ns) const {
