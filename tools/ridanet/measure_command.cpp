@@ -18,12 +18,12 @@
 #include <thread>
 
 #include "services/bus/participant.hpp"
+#include "services/kit/latest_by_key.hpp"
 #include "services/topics.hpp"
 #include "tools/ridanet/commands.hpp"
 #include "tools/ridanet/measure_view.hpp"
 #include "tools/ridanet/monitor_service.hpp"
 #include "tools/ridanet/monitor_terminal.hpp"
-#include "services/kit/report_arrivals.hpp"
 
 namespace ridanet::cli {
 namespace {
@@ -49,44 +49,29 @@ struct MeasureOptions {
 // long (stations report about once a second, so every live one is heard well within it).
 constexpr double kStationSettle_s = 2.5;
 
+// The latest of each stream and station, on the kit's view (the same silence rule as
+// `ridanet up` and the monitor).
 class Latest {
  public:
-  void stream(const StreamStats& s) {
-    std::lock_guard lk(mu_);
-    streams_[s.stream_id] = s;
-  }
-  void station(const StationStats& s) {
-    std::lock_guard lk(mu_);
-    const auto now = SteadyClock::now();
-    auto& st = stations_[s.station_id];
-    st.stats = s;
-    if (st.arrivals.heard(now)) last_new_station_ = now;
-  }
+  void stream(const StreamStats& s) { streams_.put(s); }
+  void station(const StationStats& s) { stations_.put(s); }
   struct Snapshot {
     std::vector<StreamStats> streams;
     std::vector<StationView> stations;
     double since_new_station_s = 0.0;
   };
   Snapshot snapshot() const {
-    std::lock_guard lk(mu_);
     Snapshot out;
-    const auto now = SteadyClock::now();
-    for (const auto& [id, s] : streams_) out.streams.push_back(s);
-    for (const auto& [id, st] : stations_)
-      out.stations.push_back({st.stats, st.arrivals.age_s(now), st.arrivals.silent_after()});
-    out.since_new_station_s = std::chrono::duration<double>(now - last_new_station_).count();
+    out.streams = streams_.samples();
+    for (const auto& e : stations_.snapshot())
+      out.stations.push_back({e.sample, e.age_s, e.arrivals.silent_after()});
+    out.since_new_station_s = stations_.since_new_key_s();
     return out;
   }
 
  private:
-  mutable std::mutex mu_;
-  std::map<uint32_t, StreamStats> streams_;
-  struct Heard {
-    StationStats stats;
-    kit::ReportArrivals arrivals;
-  };
-  std::map<uint32_t, Heard> stations_;
-  SteadyClock::time_point last_new_station_ = SteadyClock::now();
+  kit::LatestByKey<StreamStats> streams_{[](const StreamStats& s) { return s.stream_id; }};
+  kit::LatestByKey<StationStats> stations_{[](const StationStats& s) { return s.station_id; }};
 };
 
 bool complete(const Latest::Snapshot& s, const MeasureOptions& o) {
