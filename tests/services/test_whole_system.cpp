@@ -163,14 +163,19 @@ INSTANTIATE_TEST_SUITE_P(Vendors, WholeSystem, ::testing::Values("cyclonedds", "
 
 // Forged, replayed, tampered and out-of-range commands into a running string: each rejected
 // for its reason, counted, and none moves the motor; a valid one is confirmed.
-TEST(WholeSystemCommands, OnlyTheValidCommandIsAccepted) {
-  const auto dir = fresh_dir("commands");
-  ChildProcess up(up_args(dir, "cyclonedds", 45, {"--no-rotation"}), (dir / "up.log").string());
+class WholeSystemCommands : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(WholeSystemCommands, OnlyTheValidCommandIsAccepted) {
+  const auto dir = fresh_dir("commands_" + GetParam());
+  ChildProcess up(up_args(dir, GetParam(), 45, {"--no-rotation"}), (dir / "up.log").string());
   const auto run = dir / "run";
   auto observer = bus::Participant::create(bus::Vendor::cyclonedds, 0);
   Delivered delivered(*observer);
   ASSERT_TRUE(delivered.wait_sequence(5, 90s)) << slurp_file((dir / "up.log").string());
-  const std::string base = "command " + run.string() + " rida --duration-s 2 --timeout-s 15";
+  // The command tool joins on one vendor; in a mixed string it meets the surface's.
+  const std::string vendor = GetParam() == "fastdds" ? "fastdds" : "cyclonedds";
+  const std::string base =
+      "command " + run.string() + " rida --duration-s 2 --timeout-s 15 --dds " + vendor;
   const auto ok = run_ridanet(base + " --command-id 1000");
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   const auto replay = run_ridanet(base + " --command-id 1000");
@@ -204,9 +209,11 @@ TEST(WholeSystemCommands, OnlyTheValidCommandIsAccepted) {
 // kill -9 of the capsule mid-run, then a restart: its log is reopened (a torn record cut), its
 // sequence continues, and at the end verify accounts for every logged sample: none missing
 // once backfill has run, none mismatched.
-TEST(WholeSystemFaults, CapsuleKilledAndRestartedLosesNothingLogged) {
-  const auto dir = fresh_dir("capsule_kill");
-  ChildProcess up(up_args(dir, "cyclonedds", 45, {"--no-rotation"}), (dir / "up.log").string());
+class WholeSystemFaults : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(WholeSystemFaults, CapsuleKilledAndRestartedLosesNothingLogged) {
+  const auto dir = fresh_dir("capsule_kill_" + GetParam());
+  ChildProcess up(up_args(dir, GetParam(), 45, {"--no-rotation"}), (dir / "up.log").string());
   const auto run = dir / "run";
   auto observer = bus::Participant::create(bus::Vendor::cyclonedds, 0);
   Delivered delivered(*observer);
@@ -230,9 +237,9 @@ TEST(WholeSystemFaults, CapsuleKilledAndRestartedLosesNothingLogged) {
 // BHA's frames to it go unanswered and are dropped (retries exhausted); the surface asks for the
 // gaps and the capsule re-sends them from its log. At the end nothing logged is missing, and
 // some came by backfill.
-TEST(WholeSystemFaults, RelayKilledMidStopIsRecoveredByBackfill) {
-  const auto dir = fresh_dir("relay_kill");
-  ChildProcess up(up_args(dir, "cyclonedds", 60), (dir / "up.log").string());
+TEST_P(WholeSystemFaults, RelayKilledMidStopIsRecoveredByBackfill) {
+  const auto dir = fresh_dir("relay_kill_" + GetParam());
+  ChildProcess up(up_args(dir, GetParam(), 60), (dir / "up.log").string());
   const auto run = dir / "run";
   auto observer = bus::Participant::create(bus::Vendor::cyclonedds, 0);
   Delivered delivered(*observer);
@@ -263,5 +270,12 @@ TEST(WholeSystemFaults, RelayKilledMidStopIsRecoveredByBackfill) {
   EXPECT_EQ(v.at("missing").get<uint64_t>(), 0u) << v.dump(2);
   EXPECT_EQ(j.at("verify").at("mismatched").get<uint64_t>(), 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Vendors, WholeSystemCommands,
+                         ::testing::Values("cyclonedds", "fastdds", "mixed"),
+                         [](const auto& i) { return i.param; });
+INSTANTIATE_TEST_SUITE_P(Vendors, WholeSystemFaults,
+                         ::testing::Values("cyclonedds", "fastdds", "mixed"),
+                         [](const auto& i) { return i.param; });
 
 }  // namespace
