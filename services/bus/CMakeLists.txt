@@ -17,7 +17,8 @@ target_include_directories(ridanet_bus_fast PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_
 target_link_libraries(ridanet_bus_fast PRIVATE ridanet_types ridanet_idl_fast fmt::fmt
                       ridanet_warnings)
 
-add_library(ridanet_bus STATIC participant.cpp network_profile.cpp bind_report.cpp serialized.cpp
+add_library(ridanet_bus STATIC participant.cpp network_profile.cpp discovery_scope.cpp bind_report.cpp
+            serialized.cpp
             $<TARGET_OBJECTS:ridanet_bus_cyclone> $<TARGET_OBJECTS:ridanet_bus_fast>)
 target_include_directories(ridanet_bus PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ridanet_bus PUBLIC ridanet_types Threads::Threads

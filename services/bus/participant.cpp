@@ -10,15 +10,19 @@ Participant::Participant(std::shared_ptr<detail::ParticipantImpl> impl) : impl_(
 Participant::~Participant() = default;
 
 std::unique_ptr<Participant> Participant::create(Vendor vendor, int32_t domain_id,
-                                                 const NetworkProfile& profile) {
+                                                 const NetworkProfile& profile,
+                                                 const DiscoveryScope& scope) {
   if (auto err = profile.validate(); !err.empty())
     throw std::runtime_error(fmt::format("bus: network profile '{}': {}", profile.name, err));
   if (domain_id < 0 || domain_id > profile.max_domain_id())
     throw std::runtime_error(fmt::format(
         "bus: domain id {} is outside 0..{} for network profile '{}' (port mapping PB {} DG {})",
         domain_id, profile.max_domain_id(), profile.name, profile.port_base, profile.domain_gain));
-  auto impl = vendor == Vendor::cyclonedds ? cyclone::create_participant(domain_id, profile)
-                                           : fast::create_participant(domain_id, profile);
+  if (auto err = scope.validate(profile); !err.empty())
+    throw std::runtime_error(fmt::format("bus: discovery scope ({}) with network profile '{}': {}",
+                                         scope.describe(), profile.name, err));
+  auto impl = vendor == Vendor::cyclonedds ? cyclone::create_participant(domain_id, profile, scope)
+                                           : fast::create_participant(domain_id, profile, scope);
   return std::unique_ptr<Participant>(new Participant(std::move(impl)));
 }
 

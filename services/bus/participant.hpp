@@ -22,6 +22,7 @@
 
 #include "ridanet/types.hpp"
 #include "services/bus/detail/endpoint_impl.hpp"
+#include "services/bus/discovery_scope.hpp"
 #include "services/bus/events.hpp"
 #include "services/bus/network_profile.hpp"
 #include "services/bus/qos.hpp"
@@ -201,9 +202,12 @@ class Reader {
 class Participant {
  public:
   // Throws std::runtime_error (naming the vendor, domain and profile) when the participant
-  // cannot be created; never falls back to vendor defaults.
+  // cannot be created; never falls back to vendor defaults. `scope`: whom it announces itself
+  // to (services/bus/discovery_scope.hpp); tools keep the default, stations get a fixed index.
+  // Cyclone: every participant of a domain in one process shares the first one's scope.
   static std::unique_ptr<Participant> create(
-      Vendor vendor, int32_t domain_id, const NetworkProfile& profile = NetworkProfile::loopback());
+      Vendor vendor, int32_t domain_id, const NetworkProfile& profile = NetworkProfile::loopback(),
+      const DiscoveryScope& scope = DiscoveryScope::tool());
 
   Vendor vendor() const { return impl_->vendor(); }
   int32_t domain_id() const { return impl_->domain_id(); }

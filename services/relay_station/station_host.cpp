@@ -17,6 +17,7 @@
 #include "services/relay_station/doorbell.hpp"
 #include "services/relay_station/role_app.hpp"
 #include "services/relay_station/station_air.hpp"
+#include "services/relay_station/station_discovery.hpp"
 #include "services/relay_station/synthetic_load.hpp"
 #include "services/relay_station/wake_lag.hpp"
 #include "services/relay_station/wire_stats.hpp"
@@ -163,12 +164,18 @@ struct StationHost::Impl {
 
   void setup(std::vector<relay::StationConfig> hosted) {
     std::shared_ptr<bus::Participant> shared;
+    // Cyclone's participants of one domain in a process share its configuration, so they all
+    // get the process's scope; Fast's each have their own.
+    const bool one_scope = opt.shared_participant || opt.vendor == bus::Vendor::cyclonedds;
+    const auto common_scope = process_scope(hosted);
     for (auto& cfg : hosted) {
       cfg.ack_decision_extra_ns = 0;  // promises, not slack, make decisions exact
       auto h = std::make_unique<Hosted>();
       h->cfg = std::move(cfg);
       if (!opt.shared_participant || !shared)
-        h->participant = bus::Participant::create(opt.vendor, opt.domain);
+        h->participant =
+            bus::Participant::create(opt.vendor, opt.domain, bus::NetworkProfile::loopback(),
+                                     one_scope ? common_scope : station_scope(h->cfg));
       else
         h->participant = shared;
       if (opt.shared_participant) shared = h->participant;

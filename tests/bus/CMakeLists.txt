@@ -10,6 +10,8 @@ set_target_properties(bus_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINAR
 
 ridanet_add_test(bus_test_network_profile SOURCES test_network_profile.cpp
                  LIBS ridanet_bus fmt::fmt LABELS bus)
+ridanet_add_test(bus_test_discovery_scope SOURCES test_discovery_scope.cpp LIBS ridanet_bus
+                 LABELS bus)
 
 foreach(stem test_round_trip test_cross_vendor test_qos_events)
   add_executable(bus_${stem} ${stem}.cpp)

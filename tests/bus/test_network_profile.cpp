@@ -31,12 +31,17 @@ TEST(NetworkProfile, DefaultIsLoopbackOnlyAndSizedForFiveHundredParticipants) {
 }
 
 TEST(NetworkProfile, CycloneConfigNeverLeavesTheProfile) {
-  const auto xml = ridanet::bus::cyclone::config_xml(NetworkProfile::loopback());
+  const auto xml = ridanet::bus::cyclone::config_xml(NetworkProfile::loopback(), 0);
   EXPECT_NE(xml.find("Domain Id=\"any\""), std::string::npos) << "every domain id must be covered";
   EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
   EXPECT_NE(xml.find("<NetworkInterface address=\"127.0.0.1\"/>"), std::string::npos);
-  EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
-  EXPECT_NE(xml.find("<MaxAutoParticipantIndex>511</MaxAutoParticipantIndex>"), std::string::npos);
+  // A tool announces itself to every index, each peer with its port (RTPS 9.6.1.1 with PB 7400,
+  // DG 2000, PG 2, d1 10: index 0 at 7410, index 511 at 8432).
+  EXPECT_NE(xml.find("<Peer address=\"127.0.0.1:7410\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<Peer address=\"127.0.0.1:8432\"/>"), std::string::npos);
+  EXPECT_EQ(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos) << "no port-less peer";
+  EXPECT_NE(xml.find("<ParticipantIndex>auto</ParticipantIndex>"), std::string::npos);
+  EXPECT_NE(xml.find("<MaxAutoParticipantIndex>15</MaxAutoParticipantIndex>"), std::string::npos);
 }
 
 TEST(NetworkProfile, LoadsAMultiHostProfile) {

@@ -29,17 +29,18 @@ std::string rc_text(dds_return_t rc) {
 
 // A process creates each domain once, with the bus' configuration; later participants of that
 // domain in the same process share it and must use the same profile.
-dds_entity_t ensure_domain(int32_t domain_id, const NetworkProfile& profile) {
+dds_entity_t ensure_domain(int32_t domain_id, const NetworkProfile& profile,
+                           const DiscoveryScope& scope) {
   static std::mutex mu;
   static std::map<int32_t, std::pair<std::string, dds_entity_t>> domains;
-  const std::string xml = config_xml(profile);
+  const std::string xml = config_xml(profile, domain_id, scope);
   std::lock_guard lk(mu);
   if (auto it = domains.find(domain_id); it != domains.end()) {
     if (it->second.first != xml)
       throw std::runtime_error(fmt::format(
           "bus/cyclonedds: domain {} already exists in this process with another network "
-          "profile; use one profile per domain per process",
-          domain_id));
+          "profile or discovery scope (now {}); use one of each per domain per process",
+          domain_id, scope.describe()));
     return it->second.second;
   }
   const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(domain_id), xml.c_str());
@@ -88,7 +89,7 @@ std::string partition_key(const std::vector<std::string>& parts) {
 
 class CycloneParticipant final : public detail::ParticipantImpl {
  public:
-  CycloneParticipant(int32_t domain_id, const NetworkProfile& profile)
+  CycloneParticipant(int32_t domain_id, const NetworkProfile& profile, const DiscoveryScope& scope)
       : domain_id_(domain_id), profile_(profile) {
     const std::string device = interface_name_for(profile.interface_address);
     if (device.empty())
@@ -99,7 +100,7 @@ class CycloneParticipant final : public detail::ParticipantImpl {
     std::lock_guard lk(creation_mu);
     std::vector<int> known;
     for (const auto& s : sockets_of_this_process()) known.push_back(s.fd);
-    ensure_domain(domain_id, profile);
+    ensure_domain(domain_id, profile, scope);
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
     // Cyclone binds its receive sockets to INADDR_ANY whatever the configuration says; tie
     // them to the profile's interface so nothing from another interface reaches them.
@@ -395,8 +396,9 @@ class CycloneReader final : public detail::ReaderImpl {
 }  // namespace
 
 std::shared_ptr<detail::ParticipantImpl> create_participant(int32_t domain_id,
-                                                            const NetworkProfile& profile) {
-  return std::make_shared<CycloneParticipant>(domain_id, profile);
+                                                            const NetworkProfile& profile,
+                                                            const DiscoveryScope& scope) {
+  return std::make_shared<CycloneParticipant>(domain_id, profile, scope);
 }
 
 template <class T>

@@ -20,9 +20,24 @@ std::string tracing_xml() {
       cats, dir != nullptr && *dir != '\0' ? dir : "/tmp", getpid());
 }
 
-std::string config_xml(const NetworkProfile& p) {
+std::string config_xml(const NetworkProfile& p, int32_t domain_id, const DiscoveryScope& scope) {
+  // Explicit ports: a peer without one stands for every index up to MaxAutoParticipantIndex
+  // (discovery_scope.hpp says why that does not scale).
   std::string peers;
-  for (const auto& a : p.peers) peers += fmt::format("<Peer address=\"{}\"/>", a);
+  for (const auto& a : p.peers)
+    for (const auto i : scope.announce_to(p))
+      peers += fmt::format("<Peer address=\"{}:{}\"/>", a, discovery_unicast_port(p, domain_id, i));
+  // A tool takes the first free index below the stations'; a station its own. Cyclone 0.10
+  // refuses a ParticipantIndex above 120 ("out of range"), so a station is index 0 of a port
+  // base moved up by its index: the same ports (RTPS 9.6.1.1 is linear in PB and the index).
+  const std::string index = scope.is_tool()
+                                ? fmt::format(
+                                      "<ParticipantIndex>auto</ParticipantIndex>"
+                                      "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>",
+                                      DiscoveryScope::kToolIndices - 1)
+                                : std::string("<ParticipantIndex>0</ParticipantIndex>");
+  const int32_t base =
+      p.port_base + (scope.is_tool() ? 0 : p.participant_gain * scope.participant_index);
   // Id="any": a domain id not covered by the config would get Cyclone's defaults, which
   // multicast on eth0 here (DDS-NOTES).
   return fmt::format(
@@ -30,8 +45,7 @@ std::string config_xml(const NetworkProfile& p) {
       "<General><Interfaces><NetworkInterface address=\"{}\"/></Interfaces>"
       "<AllowMulticast>false</AllowMulticast><EnableMulticastLoopback>false"
       "</EnableMulticastLoopback></General>"
-      "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
-      "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
+      "<Discovery>{}"
       "<Peers>{}</Peers>"
       "<Ports><Base>{}</Base><DomainGain>{}</DomainGain><ParticipantGain>{}</ParticipantGain>"
       "</Ports>"
@@ -39,8 +53,8 @@ std::string config_xml(const NetworkProfile& p) {
       "</Discovery>"
       "{}"
       "</Domain></CycloneDDS>",
-      p.interface_address, p.max_participants_per_host - 1, peers, p.port_base, p.domain_gain,
-      p.participant_gain, p.participant_lease_s, tracing_xml());
+      p.interface_address, index, peers, base, p.domain_gain, p.participant_gain,
+      p.participant_lease_s, tracing_xml());
 }
 
 }  // namespace ridanet::bus::cyclone

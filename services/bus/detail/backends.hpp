@@ -8,17 +8,17 @@
 #include "services/bus/detail/endpoint_impl.hpp"
 
 // The entry points a backend namespace provides.
-#define RIDANET_BUS_BACKEND_ENTRY_POINTS                                                         \
-  std::shared_ptr<detail::ParticipantImpl> create_participant(int32_t domain_id,                \
-                                                              const NetworkProfile& profile);   \
-  template <class T>                                                                             \
-  std::unique_ptr<detail::WriterImpl> make_writer(                                               \
-      const std::shared_ptr<detail::ParticipantImpl>& p, const std::string& topic,               \
-      const Qos& qos, detail::WriterHandlers handlers);                                          \
-  template <class T>                                                                             \
-  std::unique_ptr<detail::ReaderImpl> make_reader(                                               \
-      const std::shared_ptr<detail::ParticipantImpl>& p, const std::string& topic,               \
-      const Qos& qos, detail::ReaderHandlers handlers);
+#define RIDANET_BUS_BACKEND_ENTRY_POINTS                                                           \
+  std::shared_ptr<detail::ParticipantImpl> create_participant(                                     \
+      int32_t domain_id, const NetworkProfile& profile, const DiscoveryScope& scope);              \
+  template <class T>                                                                               \
+  std::unique_ptr<detail::WriterImpl> make_writer(                                                 \
+      const std::shared_ptr<detail::ParticipantImpl>& p, const std::string& topic, const Qos& qos, \
+      detail::WriterHandlers handlers);                                                            \
+  template <class T>                                                                               \
+  std::unique_ptr<detail::ReaderImpl> make_reader(                                                 \
+      const std::shared_ptr<detail::ParticipantImpl>& p, const std::string& topic, const Qos& qos, \
+      detail::ReaderHandlers handlers);
 
 // Explicit instantiation of make_writer/make_reader for topic type T, inside the namespace that
 // defines them (each backend, and the dispatching ridanet::bus::detail).

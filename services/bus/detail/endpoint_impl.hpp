@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "services/bus/discovery_scope.hpp"
 #include "services/bus/events.hpp"
 #include "services/bus/network_profile.hpp"
 #include "services/bus/qos.hpp"

@@ -10,8 +10,9 @@
 namespace ridanet::bus::fast {
 
 std::shared_ptr<detail::ParticipantImpl> create_participant(int32_t domain_id,
-                                                            const NetworkProfile& profile) {
-  return std::make_shared<FastParticipant>(domain_id, profile);
+                                                            const NetworkProfile& profile,
+                                                            const DiscoveryScope& scope) {
+  return std::make_shared<FastParticipant>(domain_id, profile, scope);
 }
 
 template <class T>

@@ -120,8 +120,8 @@ std::optional<std::vector<std::string>> FastParticipant::discovered_writer_parti
   return std::nullopt;
 }
 
-FastParticipant::FastParticipant(int32_t domain_id, NetworkProfile profile)
-    : domain_id_(domain_id), profile_(std::move(profile)) {
+FastParticipant::FastParticipant(int32_t domain_id, NetworkProfile profile, DiscoveryScope scope)
+    : domain_id_(domain_id), profile_(std::move(profile)), scope_(std::move(scope)) {
   if (auto err = environment_override(); !err.empty())
     throw std::runtime_error(fmt::format("{}: {}", where(), err));
   if (!is_host_ipv4_address(profile_.interface_address))
@@ -132,15 +132,17 @@ FastParticipant::FastParticipant(int32_t domain_id, NetworkProfile profile)
   disable_intraprocess_delivery();
   auto* factory = dds::DomainParticipantFactory::get_instance();
   // Discovery callbacks only (they are not subject to the status mask).
-  participant_ = factory->create_participant(domain_id_, participant_qos(domain_id_, profile_),
-                                             &discovery_listener_, dds::StatusMask::none());
+  participant_ =
+      factory->create_participant(domain_id_, participant_qos(domain_id_, profile_, scope_),
+                                  &discovery_listener_, dds::StatusMask::none());
   if (participant_ == nullptr)
     throw std::runtime_error(fmt::format(
-        "{}: create_participant failed (interface {}, port base {}, domain gain {}); Fast DDS "
-        "logs the cause above, often that the interface address is not on this host or no "
-        "free participant index is left (max_participants_per_host {})",
+        "{}: create_participant failed (interface {}, port base {}, domain gain {}, {}); Fast "
+        "DDS logs the cause above, often that the interface address is not on this host, that "
+        "a fixed index's ports are taken (another run in this network namespace?) or that no "
+        "free tool index is left",
         where(), profile_.interface_address, profile_.port_base, profile_.domain_gain,
-        profile_.max_participants_per_host));
+        scope_.describe()));
 }
 
 FastParticipant::~FastParticipant() {

@@ -25,7 +25,7 @@ namespace ridanet::bus::fast {
 class FastParticipant final : public detail::ParticipantImpl {
  public:
   // Throws std::runtime_error naming the domain, the profile and what failed.
-  FastParticipant(int32_t domain_id, NetworkProfile profile);
+  FastParticipant(int32_t domain_id, NetworkProfile profile, DiscoveryScope scope);
   ~FastParticipant() override;
   FastParticipant(const FastParticipant&) = delete;
   FastParticipant& operator=(const FastParticipant&) = delete;
@@ -67,6 +67,7 @@ class FastParticipant final : public detail::ParticipantImpl {
 
   int32_t domain_id_;
   NetworkProfile profile_;
+  DiscoveryScope scope_;
   DiscoveryListener discovery_listener_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
 

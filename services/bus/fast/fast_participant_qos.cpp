@@ -19,11 +19,12 @@ using eprosima::fastrtps::rtps::Locator_t;
 // not expire a live participant (Fast's own default: 20 s lease, 3 s period, about 1/7).
 constexpr double kAnnouncementsPerLease = 4.0;
 
-Locator_t udpv4(const std::string& address) {
+// Port 0: Fast derives the port from the RTPS port mapping in wire_protocol().port.
+Locator_t udpv4(const std::string& address, int32_t port = 0) {
   Locator_t l;
   l.kind = LOCATOR_KIND_UDPv4;
   IPLocator::setIPv4(l, address);
-  l.port = 0;  // 0: Fast derives the port from the RTPS port mapping in wire_protocol().port
+  l.port = static_cast<uint32_t>(port);
   return l;
 }
 
@@ -47,7 +48,8 @@ uint16_t port_param(int32_t v, const char* field, const NetworkProfile& profile)
 // XML profile (FASTRTPS_DEFAULT_PROFILES_FILE, or DEFAULT_FASTRTPS_PROFILES.xml in the working
 // directory) and would otherwise decide transports, locators, ports and discovery.
 eprosima::fastdds::dds::DomainParticipantQos participant_qos(int32_t domain_id,
-                                                             const NetworkProfile& profile) {
+                                                             const NetworkProfile& profile,
+                                                             const DiscoveryScope& scope) {
   eprosima::fastdds::dds::DomainParticipantQos q;
   q.name(fmt::format("ridanet/fastdds/d{}", domain_id));
 
@@ -55,15 +57,17 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(int32_t domain_id,
   // shared memory (/dev/shm) and UDPv4 on every interface (DDS-NOTES).
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {profile.interface_address};
-  // Initial peers with port 0 expand to this many participant indices per peer address; Fast's
-  // default of 4 left 36 of 40 participants undiscovered (DDS-NOTES).
-  udp->maxInitialPeersRange = static_cast<uint32_t>(profile.max_participants_per_host);
+  // Only initial peers with port 0 expand to a range of indices; every peer below has its port.
+  udp->maxInitialPeersRange = 1;
   q.transport().use_builtin_transports = false;
   q.transport().user_transports.clear();
   q.transport().user_transports.push_back(udp);
 
   auto& wire = q.wire_protocol();
-  wire.participant_id = -1;  // first free index; the ports below follow from it
+  // A tool: the next free index (Fast counts per process; a taken port moves it up, at most
+  // into the tool range). A station: its own index, and failing beats moving silently to
+  // ports its neighbours do not announce to.
+  wire.participant_id = scope.participant_index;
   wire.port.portBase = port_param(profile.port_base, "port_base", profile);
   wire.port.domainIDGain = port_param(profile.domain_gain, "domain_gain", profile);
   wire.port.participantIDGain = port_param(profile.participant_gain, "participant_gain", profile);
@@ -82,15 +86,19 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(int32_t domain_id,
       seconds(profile.participant_lease_s / kAnnouncementsPerLease);
   builtin.use_WriterLivelinessProtocol = true;  // automatic liveliness of writers
   // When the ports of index i are taken (another process), Fast tries index i+1, ... this many
-  // times: as many as the profile allows per host (Fast's default is 100).
-  builtin.mutation_tries = static_cast<uint32_t>(profile.max_participants_per_host);
+  // times (Fast's default is 100).
+  builtin.mutation_tries =
+      scope.is_tool() ? static_cast<uint32_t>(DiscoveryScope::kToolIndices - 1) : 0U;
   builtin.avoid_builtin_multicast = true;
 
   builtin.metatrafficUnicastLocatorList.clear();
   builtin.metatrafficUnicastLocatorList.push_back(udpv4(profile.interface_address));
   builtin.metatrafficMulticastLocatorList.clear();  // no multicast anywhere
   builtin.initialPeersList.clear();
-  for (const auto& peer : profile.peers) builtin.initialPeersList.push_back(udpv4(peer));
+  for (const auto& peer : profile.peers)
+    for (const auto i : scope.announce_to(profile))
+      builtin.initialPeersList.push_back(
+          udpv4(peer, discovery_unicast_port(profile, domain_id, i)));
 
   wire.default_unicast_locator_list.clear();
   wire.default_unicast_locator_list.push_back(udpv4(profile.interface_address));
