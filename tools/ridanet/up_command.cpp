@@ -101,8 +101,16 @@ std::string timestamp() {
 // 5.0 s at 85 % in 20; 200 stations 5.7 s at ~45 % in 2, 13-22 s at ~130 % in 8. Every process
 // pair adds discovery and liveliness traffic per participant, and each process's loop is one
 // thread, so more processes than cores only cost.
-int stations_per_process_for(std::size_t n) {
+// With a participant per station and discovery scoped to the radio neighbourhood
+// (docs/discovery.md), a Cyclone process discovers every participant of the processes that host
+// its stations' neighbours, so blocks must stay short beyond 100 stations. Measured at 400
+// (Cyclone, 2 cores shared at load 22-120): 200 per process 320/400 matched in 120 s, 40 per
+// process 254/400 in 90 s, 20 all in 50 s, 10 (40 processes) 109/400 in 90 s.
+constexpr std::size_t kStationBlockLongString = 20;
+
+int stations_per_process_for(std::size_t n, bool participant_per_station) {
   if (n <= 24) return 1;
+  if (participant_per_station && n > 100) return static_cast<int>(kStationBlockLongString);
   const std::size_t procs = std::max<std::size_t>(2, std::thread::hardware_concurrency());
   return static_cast<int>((n + procs - 1) / procs);
 }
@@ -250,8 +258,9 @@ void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& g
   lo.domain = o.domain;
   lo.run_id = run_id;
   const auto n = static_cast<std::size_t>(pl.scenario.stations);
-  lo.stations_per_process =
-      o.stations_per_process > 0 ? o.stations_per_process : stations_per_process_for(n);
+  lo.stations_per_process = o.stations_per_process > 0
+                                ? o.stations_per_process
+                                : stations_per_process_for(n, o.participant == "station");
   lo.participant = o.participant;
   lo.seed = o.seed;
   lo.queue = o.queue;
