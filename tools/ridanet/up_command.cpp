@@ -326,8 +326,8 @@ double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessG
   if (interrupted) throw Exit{130};
   fmt::print(stderr, "ridanet up: only {}/{} stations matched their neighbours within {:.0f} s\n",
              watch.ready(n), n, timeout_s);
-  // Discovery among one participant per station grows with their number squared; on 2 cores
-  // 400 of them did not always finish (measured: 25 s idle, 208 s, or 368/400 in 300 s).
+  // Even scoped to the radio neighbourhood (docs/discovery.md), 400 participants on 2 shared
+  // cores took 47 s on Cyclone and did not match on Fast DDS or mixed (BENCHMARKS.md, "Scale").
   if (o.participant == "station" && n > 200)
     fmt::print(stderr,
                "ridanet up: {} stations are {} DDS participants; --participant process lets the "
