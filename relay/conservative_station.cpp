@@ -31,8 +31,12 @@ class ConservativeStation::CheckingSink final : public StationSink {
   CheckingSink(ConservativeStation& self, StationSink& out) : self_(self), out_(out) {}
   void transmit(const AirFrame& frame) override {
     ++self_.c_.frames_sent;
-    if (self_.published_ && frame.start_ns < self_.published_->promise.any_ns)
-      ++self_.c_.promise_violations;
+    if (self_.published_ && frame.start_ns < self_.published_->promise.any_ns) {
+      if (self_.c_.promise_violations++ == 0) {
+        self_.c_.first_violation_start_ns = frame.start_ns;
+        self_.c_.first_violation_promise_ns = self_.published_->promise.any_ns;
+      }
+    }
     out_.transmit(frame);
   }
   void deliver(Direction d, std::span<const std::uint8_t> payload, TimeNs arrival_ns) override {
@@ -140,6 +144,14 @@ Promise ConservativeStation::current_promise() const {
   for (const PendingLiveliness& d : deaths_) {
     const TimeNs t = saturating_add(d.at_ns, kSubmitLookahead_ns);
     p = {std::min(p.any_ns, t), std::min(p.uplink_ns, t), std::min(p.downlink_ns, t)};
+  }
+  // A neighbour absent: no further than the join horizon allows (relay/promise.hpp).
+  const bool all_present = std::all_of(neighbours_.begin(), neighbours_.end(),
+                                       [](const auto& kv) { return kv.second.present; });
+  if (!all_present) {
+    const TimeNs from = std::max<TimeNs>(0, decided_ns_ + 1);
+    const TimeNs cap = (from / kJoinHorizon_ns + 2) * kJoinHorizon_ns;
+    p = {std::min(p.any_ns, cap), std::min(p.uplink_ns, cap), std::min(p.downlink_ns, cap)};
   }
   return published_ ? at_least(p, published_->promise) : p;
 }

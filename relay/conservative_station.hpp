@@ -56,6 +56,9 @@ struct ConservativeCounters {
   std::uint64_t messages_for_waiter = 0;
   std::uint64_t frames_sent = 0;
   std::uint64_t promise_violations = 0;  // frames started before a promise we published
+  // The first of them: the frame's start and the promise it broke (diagnosis).
+  TimeNs first_violation_start_ns = kNever;
+  TimeNs first_violation_promise_ns = kNever;
   std::vector<VoidWindow> voids;
 };
 

@@ -43,6 +43,18 @@ struct PromiseInputs {
 inline constexpr TimeNs kReactionLookahead_ns = phy::kTurnaround_ns;
 inline constexpr TimeNs kSubmitLookahead_ns = phy::kCcaDuration_ns + phy::kTurnaround_ns;
 
+// While a neighbour it could hear is absent (not discovered yet, or its liveliness lost), a
+// station's promise cannot rest on that neighbour's: should it (re)join, it may start sending at
+// once, and a promise published far ahead (promises are monotone) would be broken on every frame
+// that follows. So such a station promises at most two join horizons past what it has decided
+// (on a grid of one horizon, so an idle one re-publishes once a horizon, not on every step), and
+// a station joining a running string starts two horizons past the run's current model time plus
+// a delivery margin (services/relay_station/station_host.cpp): every promise its neighbours
+// published before they hear it lies before its first frame. A choice, not a physical figure:
+// 200 ms bounds the rejoin delay and costs an idle station with an absent neighbour 5 promise
+// messages per model second.
+inline constexpr TimeNs kJoinHorizon_ns = 200'000'000;
+
 // a + b without overflowing past "never".
 [[nodiscard]] constexpr TimeNs saturating_add(TimeNs a, TimeNs b) {
   constexpr TimeNs kMax = INT64_MAX;

@@ -63,10 +63,27 @@ struct Outcome {
   std::uint64_t violations = 0;
 };
 
+// A station killed and restarted into the running string (paced runs only): dead from
+// kill_ns on (nothing more from it, nothing to it), its neighbours told a lease later (after
+// everything it sent has reached them, as DDS's reliable air delivers it within the lease),
+// started again at restart_ns as the relay host does: two join horizons and a delivery margin
+// past the pace. `discovered`: its neighbours are present to it from its start (matched while
+// it waited), else only once their first message (a keep-alive: each sends one at the restart)
+// reaches it, and it takes no step before it has heard every one (the host's rejoin wait).
+struct Restart {
+  std::size_t victim = 2;
+  TimeNs kill_ns = 0;
+  TimeNs lease_ns = 0;
+  TimeNs restart_ns = 0;
+  bool discovered = true;
+};
+constexpr TimeNs kJoinDeliveryMargin_ns = 50'000'000;  // station_host.cpp's, at time scale 1
+
 // Runs the string with every station its own ConservativeStation; `pace_step_ns` > 0 paces
 // them like a wall clock (pace real), 0 lets them run as fast as promises allow (pace max).
 Outcome run_conservative(const std::vector<StationConfig>& cfgs, const SyntheticStreamParams& sp,
-                         TimeNs duration_ns, std::uint64_t shuffle_seed, TimeNs pace_step_ns) {
+                         TimeNs duration_ns, std::uint64_t shuffle_seed, TimeNs pace_step_ns,
+                         const Restart* restart = nullptr) {
   const std::size_t n = cfgs.size();
   StreamAccounting acc(
       sp.stream_id, 5'000'000'000,
@@ -84,11 +101,20 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
   sinks[n - 1].acc = &acc;
   std::mt19937_64 rng(shuffle_seed);
   Outcome out;
+  // The restart's course: 0 alive, 1 dead, 2 dead and its neighbours told, 3 restarted.
+  int phase = 0;
+  std::vector<bool> told_back(n, false);   // neighbour j has heard the restarted station
+  std::vector<bool> heard_back(n, false);  // the restarted station has heard neighbour j
+  std::unique_ptr<ConservativeStation> retired;
+  auto dead = [&](std::size_t i) { return restart && i == restart->victim && phase == 1; };
   auto send = [&](std::size_t i, bool force) {
     auto& s = *st[i];
     const bool frames = !sinks[i].frames.empty();
     auto m = s.take_message(force || frames);
     for (const Neighbour& nb : cfgs[i].neighbours) {
+      if (restart && phase >= 1 && phase <= 2 &&
+          static_cast<std::size_t>(nb.index) == restart->victim)
+        continue;  // a dead station hears nothing
       auto& q = ch[i][static_cast<std::size_t>(nb.index)];
       for (const AirFrame& f : sinks[i].frames) q.emplace_back(f);
       if (m) q.emplace_back(*m);
@@ -98,7 +124,58 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
   };
   TimeNs pace = pace_step_ns > 0 ? 0 : kNever;
   for (std::size_t i = 0; i < n; ++i) send(i, true);
+  auto hand = [&](std::size_t from, std::size_t to, const Message& msg) {
+    std::visit(
+        [&](const auto& m) {
+          using T = std::decay_t<decltype(m)>;
+          if constexpr (std::is_same_v<T, AirFrame>)
+            st[to]->on_frame(m);
+          else
+            st[to]->on_promise(m);
+        },
+        msg);
+    // Its liveliness comes back with its first message (the host's DDS event).
+    if (restart && phase == 3 && from == restart->victim && !told_back[to]) {
+      told_back[to] = true;
+      st[to]->set_present(static_cast<int>(from), true, pace);
+    }
+    if (restart && phase == 3 && to == restart->victim) heard_back[from] = true;
+  };
+  auto waits_to_hear = [&](std::size_t i) {
+    if (!restart || phase != 3 || i != restart->victim || restart->discovered) return false;
+    for (const Neighbour& nb : cfgs[i].neighbours)
+      if (!heard_back[static_cast<std::size_t>(nb.index)]) return true;
+    return false;
+  };
+  auto follow_restart = [&] {
+    if (!restart) return;
+    const std::size_t v = restart->victim;
+    if (phase == 0 && pace >= restart->kill_ns) {
+      phase = 1;
+      for (std::size_t j = 0; j < n; ++j) ch[j][v].clear();
+    } else if (phase == 1 && pace >= restart->kill_ns + restart->lease_ns) {
+      phase = 2;
+      for (const Neighbour& nb : cfgs[v].neighbours) {
+        const auto j = static_cast<std::size_t>(nb.index);
+        for (; !ch[v][j].empty(); ch[v][j].pop_front()) hand(v, j, ch[v][j].front());
+        st[j]->set_present(static_cast<int>(v), false, pace);
+      }
+    } else if (phase == 2 && pace >= restart->restart_ns) {
+      phase = 3;
+      const TimeNs t0 = pace + 2 * kJoinHorizon_ns + kJoinDeliveryMargin_ns;
+      retired = std::move(st[v]);
+      st[v] = std::make_unique<ConservativeStation>(cfgs[v], t0, duration_ns);
+      // Its first message follows what it knows: at once when it knows its neighbours, after
+      // its first step (which waits to hear them) when it does not.
+      if (restart->discovered) {
+        for (const Neighbour& nb : cfgs[v].neighbours) st[v]->set_present(nb.index, true, t0);
+        send(v, true);
+      }
+      for (const Neighbour& nb : cfgs[v].neighbours) send(static_cast<std::size_t>(nb.index), true);
+    }
+  };
   for (std::uint64_t round = 0; round < 50'000'000; ++round) {
+    follow_restart();
     bool all_done = true;
     for (auto& s : st) all_done = all_done && s->finished();
     if (all_done) break;
@@ -110,19 +187,12 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
     if (!q.empty() && rng() % 2 == 0) {
       const std::size_t k = 1 + rng() % q.size();
       for (std::size_t j = 0; j < k; ++j) {
-        std::visit(
-            [&](const auto& msg) {
-              using T = std::decay_t<decltype(msg)>;
-              if constexpr (std::is_same_v<T, AirFrame>)
-                st[to]->on_frame(msg);
-              else
-                st[to]->on_promise(msg);
-            },
-            q.front());
+        hand(from, to, q.front());
         q.pop_front();
       }
       continue;
     }
+    if (dead(to) || (restart && phase == 2 && to == restart->victim) || waits_to_hear(to)) continue;
     st[to]->step(pace, sinks[to]);
     send(to, false);
     if (pace_step_ns > 0 && rng() % 64 == 0) pace = std::min(duration_ns, pace + pace_step_ns);
@@ -135,6 +205,7 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
     out.frames += st[i]->counters().frames_sent;
     out.violations += st[i]->counters().promise_violations;
   }
+  if (retired) out.violations += retired->counters().promise_violations;
   out.stream = acc.stats(duration_ns);
   return out;
 }
@@ -271,6 +342,48 @@ TEST(ConservativeStation, DigiMeshStringEqualsTheVirtualAir) {
                 static_cast<unsigned long long>(seed), static_cast<unsigned long long>(c.frames),
                 static_cast<unsigned long long>(c.promise_messages));
   }
+}
+
+// A relay killed and restarted into a running paced string (the DDS KillMiddle case, here
+// without DDS): nobody may break a promise it published, whether the restarted station knows
+// its neighbours from its start or learns them from their first promises, and the string must
+// take it back (the station below forwards through it again).
+// Twice: in the pipe's own string (station 1 hears 3, so 3 stays bound from below) and in a
+// strict chain (links past the next station cut): without station 2 the stations above it have
+// no input from below and would promise without bound.
+void restart_keeps_promises(const std::vector<StationConfig>& cfgs,
+                            const SyntheticStreamParams& sp) {
+  const TimeNs d = 6'000'000'000;
+  for (bool discovered : {true, false}) {
+    for (std::uint64_t seed : {31u, 32u, 33u}) {
+      Restart r;
+      r.victim = 2;
+      r.kill_ns = 1'000'000'000;
+      r.lease_ns = 1'000'000'000;
+      r.restart_ns = 2'500'000'000;
+      r.discovered = discovered;
+      const auto c = run_conservative(cfgs, sp, d, seed, 1'000'000, &r);
+      EXPECT_EQ(c.violations, 0u) << "discovered " << discovered << " seed " << seed;
+      for (std::size_t i = 0; i < c.stations.size(); ++i)
+        EXPECT_EQ(c.stations[i].rx_late, 0u) << "station " << i << " seed " << seed;
+      // The restarted station 2 carried traffic again: it forwarded what station 1 sent it.
+      EXPECT_GT(c.stations[2].forwarded, 5u) << "discovered " << discovered << " seed " << seed;
+      EXPECT_GE(c.stream.delivered, 10u);
+    }
+  }
+}
+
+TEST(ConservativeStation, RestartedRelayJoinsWithoutBrokenPromises) {
+  const Scenario s = pipe_string(5);
+  restart_keeps_promises(derive_station_configs(s), synthetic_stream_for(s));
+}
+
+TEST(ConservativeStation, RestartedRelayJoinsAStrictChainWithoutBrokenPromises) {
+  const Scenario s = pipe_string(5);
+  auto cfgs = derive_station_configs(s);
+  for (int a = 0; a < 5; ++a)
+    for (int b = a + 2; b < 5; ++b) add_link_loss(cfgs, a, b, 200.0);
+  restart_keeps_promises(cfgs, synthetic_stream_for(s));
 }
 
 }  // namespace
