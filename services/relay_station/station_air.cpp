@@ -116,6 +116,11 @@ void StationAir::keepalive_if_due(int64_t mono_ns) {
   RadioFrame r;
   r.station_id = static_cast<uint32_t>(cfg_.index);
   r.frame_counter = frame_counter_;
+  // A neighbour already running takes this as a promise: a joining station's must not hold it
+  // at 0 (it would stall) nor lie beyond where the station will start.
+  const uint64_t at = to_wire(prestart_ns_);
+  r.promise_any_ns = r.promise_uplink_ns = r.promise_downlink_ns = at;
+  r.need_ns = UINT64_MAX;
   writer_.write(r);
   last_write_mono_ns_ = mono_ns;
 }

@@ -37,8 +37,10 @@ class StationAir {
   // True when the station has been silent on air for a third of its lease (a promise is due
   // as its keep-alive).
   [[nodiscard]] bool keepalive_due(int64_t mono_ns) const;
-  // Before the run: an empty keep-alive (no promise yet).
+  // Before the run: a keep-alive carrying the earliest model time the station may start at (0
+  // for a station of a run not started yet; a joining one's lower bound: set_prestart_ns).
   void keepalive_if_due(int64_t mono_ns);
+  void set_prestart_ns(relay::TimeNs t) { prestart_ns_ = t; }
   [[nodiscard]] int64_t next_keepalive_mono_ns() const;
 
   // Loop thread. Frames and promises heard since the last call, in arrival order per sender.
@@ -76,6 +78,7 @@ class StationAir {
   std::unique_ptr<bus::Reader<RadioFrame>> ear_;  // none for a station with no neighbours
   uint32_t frame_counter_ = 0;
   int64_t last_write_mono_ns_ = 0;
+  relay::TimeNs prestart_ns_ = 0;
 
   std::mutex mu_;  // guards the two inboxes, filled by DDS threads
   std::vector<Heard> heard_;

@@ -28,6 +28,10 @@ using kit::ModelClock;
 using kit::monotonic_ns;
 using relay::TimeNs;
 
+// Wall time within which a joining station's first promise reaches its neighbours (DDS on one
+// host delivers in well under a millisecond; 50 ms absorbs a loaded 2-core machine's wake lag).
+constexpr double kJoinDelivery_s = 0.05;
+
 std::chrono::steady_clock::time_point steady_at(int64_t monotonic) {
   // steady_clock is CLOCK_MONOTONIC on Linux (libstdc++).
   return std::chrono::steady_clock::time_point(std::chrono::nanoseconds(monotonic));
@@ -227,6 +231,14 @@ struct StationHost::Impl {
         fmt::print(stderr,
                    "station {} promise messages: {} for a need, {} for a waiting neighbour\n",
                    st.station_id, c.messages_for_need, c.messages_for_waiter);
+        if (c.promise_violations > 0)
+          fmt::print(stderr,
+                     "station {} first promise violation: a frame at {:.6f} s under a promise "
+                     "of {:.6f} s\n",
+                     st.station_id, static_cast<double>(c.first_violation_start_ns) * 1e-9,
+                     c.first_violation_promise_ns == relay::kNever
+                         ? -1.0
+                         : static_cast<double>(c.first_violation_promise_ns) * 1e-9);
       }
       if (h->app) h->app->log_final(h->model_time());
     }
@@ -237,7 +249,9 @@ struct StationHost::Impl {
   // present, and with none present it would decide ahead of frames still on their way to it
   // (Fast DDS can match a second after the run control is seen). Needed, not enough: see the
   // open fault in docs/station.md.
-  void wait_for_neighbours() {
+  // Meanwhile its keep-alives promise where it may start at the earliest (two join horizons
+  // past now), so that a neighbour that counts it present from them is not held back.
+  void wait_for_neighbours(const ModelClock& clock) {
     constexpr int64_t kRejoinDiscovery_ns = 5'000'000'000;
     constexpr int64_t kRecheck_ns = 50'000'000;
     const int64_t until = monotonic_ns() + kRejoinDiscovery_ns;
@@ -254,20 +268,25 @@ struct StationHost::Impl {
                      kRejoinDiscovery_ns / 1'000'000'000);
         return;
       }
+      for (auto& h : stations)
+        h->air->set_prestart_ns(std::max<TimeNs>(0, clock.now()) + 2 * relay::kJoinHorizon_ns);
       write_keepalives(mono);
       bell.wait_until(steady_at(std::min(until, mono + kRecheck_ns)));
     }
   }
 
   // 1. Until the start: report (neighbours heard is what the launcher waits on), keep alive.
-  // `late`: the run was already running when we first looked (a restarted station).
+  // `late`: the run's epoch lies before this station began waiting for it (a restarted
+  // station). Not "the run is running when the clock is first seen": Fast DDS may deliver the
+  // run control a second after a restarted station starts looking, and such a station must
+  // still join as one (found in the KillMiddle runs on Fast DDS, docs/station.md).
   std::optional<ModelClock> wait_for_start(bool& late) {
     late = false;
+    const int64_t looking_since = monotonic_ns();
     if (opt.autostart_after_s >= 0.0)
       return kit::autostart_clock(opt.autostart_after_s, opt.time_scale);
     const auto period = static_cast<int64_t>(opt.stats_period_s * 1e9);
     int64_t next_stats = 0;
-    bool first = true;
     for (;;) {
       if (stop) return std::nullopt;
       collect_liveliness();
@@ -279,10 +298,9 @@ struct StationHost::Impl {
       write_keepalives(mono);
       if (follower->stopping()) return std::nullopt;
       if (auto c = follower->clock()) {
-        late = first && c->now() > 0;
+        late = c->epoch_ns() < looking_since;
         return c;
       }
-      first = false;
       int64_t wake = next_stats;
       for (auto& h : stations) wake = std::min(wake, h->air->next_keepalive_mono_ns());
       bell.wait_until(steady_at(wake));
@@ -361,9 +379,18 @@ struct StationHost::Impl {
     // Wait for the epoch itself without spinning (the doorbell may ring meanwhile).
     while (!stop && monotonic_ns() < clock.epoch_ns()) bell.wait_until(steady_at(clock.epoch_ns()));
     if (stop) return 0;
-    if (late) wait_for_neighbours();
-    // Every station of a run starts at model time 0 (a restarted one where the run is now).
-    const TimeNs t0 = late ? std::max<TimeNs>(0, clock.now()) : 0;
+    // Every station of a run starts at model time 0. A restarted one joins two join horizons
+    // and a delivery margin past where the run is now: its neighbours, promising no further
+    // than two horizons past what they decided while it was absent (relay/promise.hpp), hear
+    // its first promise before they decide that far, so no promise they published lies after
+    // its first frame.
+    if (late) wait_for_neighbours(clock);
+    const auto join_margin_ns = static_cast<TimeNs>(kJoinDelivery_s * clock.scale() * 1e9);
+    const TimeNs t0 =
+        late ? std::max<TimeNs>(0, clock.now()) + 2 * relay::kJoinHorizon_ns + join_margin_ns : 0;
+    if (late)
+      fmt::print(stderr, "ridanet-relay: joining the running string at model time {:.3f} s\n",
+                 static_cast<double>(t0) * 1e-9);
     double duration_s = opt.autostart_after_s >= 0.0 ? opt.duration_s : 0.0;
     if (opt.autostart_after_s < 0.0)
       if (auto rc = follower->latest()) duration_s = rc->duration_s;
