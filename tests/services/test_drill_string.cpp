@@ -257,15 +257,7 @@ TEST_P(KillMiddle, ReportedRoutedAroundAndRejoinsWithoutDuplicates) {
   EXPECT_EQ(f.at("promise_violations").get<uint64_t>(), 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Vendors, KillMiddle, ::testing::Values("cyclonedds"),
+INSTANTIATE_TEST_SUITE_P(Vendors, KillMiddle, ::testing::Values("cyclonedds", "fastdds"),
                          [](const auto& i) { return i.param; });
-// OPEN FAULT, disabled in plain sight (ctest lists it as "Not Run (Disabled)"): on Fast DDS,
-// after station 2 is restarted into the running string, stations 2, 3 and 4 break the promises
-// they published on nearly every frame for the rest of the run (505-643 violations; 2 duplicates
-// once) in about half the runs on this 2-core machine, idle or loaded, at 657d36f and already
-// at c0c9680 (this session's start). Cyclone never does. Not diagnosed; run it with
-// --gtest_also_run_disabled_tests. docs/station.md, "Known limits".
-INSTANTIATE_TEST_SUITE_P(DISABLED_OpenFaultRestartOnFastdds, KillMiddle,
-                         ::testing::Values("fastdds"), [](const auto& i) { return i.param; });
 
 }  // namespace
