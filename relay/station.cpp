@@ -263,6 +263,27 @@ Station::Heard* Station::heard(std::uint64_t id) {
   return &heard_[static_cast<std::size_t>(id - heard_front_id_)];
 }
 
+void Station::set_uplink_feed(UplinkFeed feed, TimeNs now_ns) {
+  feed_ = std::move(feed);
+  if (feed_) top_up(now_ns);
+}
+
+void Station::top_up(TimeNs at_ns) {
+  while (feed_ && queue_depth() < queue_.capacity()) {
+    auto payload = feed_(at_ns);
+    if (!payload) {
+      feed_ = nullptr;  // exhausted: nothing more to ask
+      return;
+    }
+    submit_uplink(at_ns, std::move(*payload));
+  }
+}
+
+TimeNs Station::next_live_event_ns() {
+  while (!events_.empty() && stale(events_.top())) events_.pop();
+  return events_.empty() ? kNever : events_.top().at_ns;
+}
+
 bool Station::submit_uplink(TimeNs now_ns, std::vector<std::uint8_t> payload) {
   return submit(Direction::uplink, now_ns, std::move(payload));
 }
@@ -301,7 +322,7 @@ TimeNs Station::serial_time_ns(std::size_t wire_octets) const {
 }
 
 void Station::mcu_pump(TimeNs at_ns) {
-  if (di_ || !cts_ || mcu_queue_.empty()) return;
+  if (di_ || !cts_ || mcu_queue_.empty() || awaiting_tx_status_) return;
   DiWrite w;
   w.item = std::move(mcu_queue_.front());
   mcu_queue_.pop_front();
@@ -311,6 +332,7 @@ void Station::mcu_pump(TimeNs at_ns) {
     frame_id_ = static_cast<std::uint8_t>(frame_id_ == 0xFF ? 1 : frame_id_ + 1);
     req.frame_id = frame_id_;
     w.item.api_frame_id = frame_id_;
+    awaiting_tx_status_ = config_.serial.host_waits_tx_status;
   }
   XbeeApiFrame frame;
   if (dm_) {
@@ -419,11 +441,10 @@ void Station::on_serial_out(TimeNs at_ns, StationSink& sink) {
   c_.uart_out_busy_ns += serial_time_ns(o.wire_octets);
   if (o.status) {
     ++c_.tx_status_frames;
-    if (o.deliver) {
-      // A CCA-failure status with the packet the MCU still holds: to the head of its queue.
-      mcu_queue_.push_front(std::move(o.item));
-      mcu_pump(at_ns);
-    }
+    awaiting_tx_status_ = false;
+    // A CCA-failure status with the packet the MCU still holds: to the head of its queue.
+    if (o.deliver) mcu_queue_.push_front(std::move(o.item));
+    if (o.deliver || config_.serial.host_waits_tx_status) mcu_pump(at_ns);
   } else if (o.deliver) {
     ++c_.delivered;
     sink.deliver(o.item.direction, o.item.payload, at_ns);
@@ -515,6 +536,9 @@ void Station::advance(TimeNs now_ns, TimeNs settled_until_ns, StationSink& sink)
       decided_ns_ = std::max(decided_ns_, e.at_ns);
     }
     handle(e, sink);
+    // The saturating source refills once every event of this instant is done (as the
+    // virtual air once topped its BHA up after advancing it to an event time).
+    if (feed_ && next_live_event_ns() > e.at_ns) top_up(e.at_ns);
     for (const StationEvent& pe : pending_events_) sink.event(pe);
     pending_events_.clear();
   }

@@ -193,6 +193,14 @@ class Station {
   // reported with the next advance.
   bool submit_uplink(TimeNs now_ns, std::vector<std::uint8_t> payload);
   bool submit_downlink(TimeNs now_ns, std::vector<std::uint8_t> payload);
+  // A saturating source behind the MCU, as Digi's throughput test runs one: whenever the
+  // payloads this station holds (queue_depth) fall below the queue capacity, the engine takes
+  // the next uplink payload from `feed` at that model time, after every event of that time
+  // (and once now). The feed returns nullopt when it has nothing more. The in-process virtual
+  // air and the DDS host use this one mechanism, so both take the same payloads at the same
+  // times.
+  using UplinkFeed = std::function<std::optional<std::vector<std::uint8_t>>(TimeNs at_ns)>;
+  void set_uplink_feed(UplinkFeed feed, TimeNs now_ns);
   // Liveliness of a neighbour as the caller sees it (e.g. DDS liveliness lost / regained).
   void set_neighbour_alive(int index, bool alive, TimeNs now_ns);
 
@@ -290,6 +298,9 @@ class Station {
   void schedule_heard(TimeNs at_ns, Ev kind, std::uint64_t ref, int sender);
   void handle(const Event& e, StationSink& sink);
   bool submit(Direction d, TimeNs now_ns, std::vector<std::uint8_t> payload);
+  void top_up(TimeNs at_ns);
+  // Drops cancelled MAC events off the top of the heap; the time of the first live one.
+  TimeNs next_live_event_ns();
   // Takes a payload into the MCU's queue (with a UART) or the radio's (without).
   bool admit(Direction d, std::vector<std::uint8_t> payload, TimeNs at_ns);
   // The serial link: MCU writes to the module while CTS allows; the module's output line.
@@ -409,6 +420,7 @@ class Station {
   bool do_busy_ = false;
   std::size_t do_fill_ = 0;
   std::uint8_t frame_id_ = 0;
+  bool awaiting_tx_status_ = false;  // serial.host_waits_tx_status: a TX request is unanswered
   std::size_t path_high_water_ = 0;
 
   // DigiMesh: the source's one network-level transaction at a time (its payload kept for
@@ -436,6 +448,7 @@ class Station {
   std::map<std::uint64_t, QueuedPayload> delayed_;
   std::uint64_t next_delayed_ = 0;
 
+  UplinkFeed feed_;
   std::map<int, LinkReceiveStats> rx_from_;
   std::map<int, HopSendStats> tx_to_;
   std::vector<StationEvent> pending_events_;

@@ -27,6 +27,22 @@ std::optional<StationRole> parse_station_role(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view firmware_name(Firmware f) {
+  return f == Firmware::digimesh ? "digimesh" : "802.15.4";
+}
+
+std::optional<Firmware> parse_firmware(std::string_view name) {
+  if (name == "802.15.4") return Firmware::xbee_802154;
+  if (name == "digimesh") return Firmware::digimesh;
+  return std::nullopt;
+}
+
+void fit_scenario_to_firmware(Scenario& s, Firmware f) {
+  if (f == Firmware::digimesh)
+    s.radio.max_rf_payload_bytes =
+        std::min(s.radio.max_rf_payload_bytes, static_cast<int>(digimesh::kMaxPayloadOctets));
+}
+
 const Neighbour* StationConfig::neighbour(int other_index) const {
   const auto it = std::lower_bound(neighbours.begin(), neighbours.end(), other_index,
                                    [](const Neighbour& n, int i) { return n.index < i; });

@@ -29,6 +29,9 @@ enum class StationRole { bha, relay, surface };
 enum class Firmware { xbee_802154, digimesh };
 std::string_view firmware_name(Firmware f);
 std::optional<Firmware> parse_firmware(std::string_view name);  // "802.15.4" | "digimesh"
+// The scenario's RF payload limit as the firmware allows it (DigiMesh: 73 octets, 90002277
+// "Maximum payload"), so the stream packed from it fits every frame.
+void fit_scenario_to_firmware(Scenario& s, Firmware f);
 std::string_view station_role_name(StationRole r);
 std::optional<StationRole> parse_station_role(std::string_view name);
 

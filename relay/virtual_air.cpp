@@ -111,7 +111,6 @@ void VirtualAir::advance_station(int index, TimeNs t) {
   Sink sink(*this, index);
   s->advance(t, t, sink);
   dirty_.push_back(index);
-  if (index == 0) top_up_bha(t);
 }
 
 bool VirtualAir::source_exhausted() const {
@@ -120,15 +119,17 @@ bool VirtualAir::source_exhausted() const {
 
 void VirtualAir::top_up_bha(TimeNs t) {
   auto& bha = stations_[0];
-  if (!bha || t >= options_.source_duration_ns) return;
-  if (options_.saturate) {
-    while (bha->queue_depth() < configs_[0].queue_capacity && !source_exhausted()) {
-      SourcePacket p = source_.take();
-      accounting_.on_sent(p.sequence, t, p.bytes.size());
-      bha->submit_uplink(t, std::move(p.bytes));
-    }
-    dirty_.push_back(0);
-  }
+  if (!bha || !options_.saturate) return;
+  // The engine refills its MCU queue itself whenever it has room (Station::set_uplink_feed).
+  bha->set_uplink_feed(
+      [this](TimeNs at_ns) -> std::optional<std::vector<std::uint8_t>> {
+        if (at_ns >= options_.source_duration_ns || source_exhausted()) return std::nullopt;
+        SourcePacket p = source_.take();
+        accounting_.on_sent(p.sequence, at_ns, p.bytes.size());
+        return std::move(p.bytes);
+      },
+      t);
+  dirty_.push_back(0);
 }
 
 void VirtualAir::apply(const Control& c) {

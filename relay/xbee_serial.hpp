@@ -45,6 +45,11 @@ struct XbeeSerialConfig {
   std::size_t cts_reassert_space_octets = xbee::kCtsReassertSpace;
   std::size_t do_buffer_octets = xbee::kDoBufferOctets;
   bool tx_status = true;  // the MCU sets a frame id, so every TX request gets a TX status back
+  // The host's policy, not the module's: write the next TX request only once the previous
+  // one's TX status has come back ("When you use API operating mode, use Transmit Status as
+  // the primary method to determine if a transmission is complete": DigiMesh 2.4 guide
+  // 90000991, "Transmission timeouts"). Off: write whenever CTS allows (the module queues).
+  bool host_waits_tx_status = false;
   // The MCU's own policy (not the module's): after a TX status "CCA failure" (0x02) for a
   // frame that never went on the air it writes the same TX request again, up to this many
   // times (the module with RR = 0 gives up after macMaxCSMABackoffs; a store-and-forward relay

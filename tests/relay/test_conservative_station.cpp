@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <deque>
+#include <optional>
 #include <random>
 #include <variant>
 
@@ -65,19 +66,33 @@ struct Outcome {
 
 // Runs the string with every station its own ConservativeStation; `pace_step_ns` > 0 paces
 // them like a wall clock (pace real), 0 lets them run as fast as promises allow (pace max).
+// `saturate_packets`: instead of the stream's schedule, the BHA's engine takes that many
+// packets whenever its MCU queue has room (Station::set_uplink_feed), as Digi's throughput test.
 Outcome run_conservative(const std::vector<StationConfig>& cfgs, const SyntheticStreamParams& sp,
-                         TimeNs duration_ns, std::uint64_t shuffle_seed, TimeNs pace_step_ns) {
+                         TimeNs duration_ns, std::uint64_t shuffle_seed, TimeNs pace_step_ns,
+                         std::optional<std::uint64_t> saturate_packets = std::nullopt) {
   const std::size_t n = cfgs.size();
   StreamAccounting acc(
-      sp.stream_id, 5'000'000'000,
+      sp.stream_id, saturate_packets ? duration_ns : 5'000'000'000,
       [expected = SyntheticSource(sp)](std::uint32_t seq) { return expected.packet_bytes(seq); });
   SourceSubmitter bha(sp, duration_ns, acc);
   std::vector<std::unique_ptr<ConservativeStation>> st;
   for (std::size_t i = 0; i < n; ++i) {
-    st.push_back(
-        std::make_unique<ConservativeStation>(cfgs[i], 0, duration_ns, i == 0 ? &bha : nullptr));
+    st.push_back(std::make_unique<ConservativeStation>(
+        cfgs[i], 0, duration_ns, i == 0 && !saturate_packets ? &bha : nullptr));
     for (const Neighbour& nb : cfgs[i].neighbours) st[i]->set_present(nb.index, true, 0);
   }
+  SyntheticSource feed_source(sp);
+  if (saturate_packets)
+    st[0]->engine().set_uplink_feed(
+        [&](TimeNs at_ns) -> std::optional<std::vector<std::uint8_t>> {
+          if (at_ns >= duration_ns || feed_source.next_sequence() >= *saturate_packets)
+            return std::nullopt;
+          SourcePacket p = feed_source.take();
+          acc.on_sent(p.sequence, at_ns, p.bytes.size());
+          return std::move(p.bytes);
+        },
+        0);
   // channel[from][to]: what `to` has not been handed yet of what `from` sent, in order.
   std::vector<std::vector<std::deque<Message>>> ch(n, std::vector<std::deque<Message>>(n));
   std::vector<Collect> sinks(n);
@@ -166,11 +181,17 @@ void expect_equal(const VirtualAirReport& v, const Outcome& c) {
 }
 
 VirtualAirReport run_virtual(const std::vector<StationConfig>& cfgs,
-                             const SyntheticStreamParams& sp, TimeNs duration_ns) {
+                             const SyntheticStreamParams& sp, TimeNs duration_ns,
+                             std::optional<std::uint64_t> saturate_packets = std::nullopt) {
   VirtualAirOptions o;
   o.stream = sp;
   o.source_duration_ns = duration_ns;
   o.drain_ns = 0;
+  if (saturate_packets) {
+    o.saturate = true;
+    o.packet_limit = saturate_packets;
+    o.loss_timeout_ns = duration_ns;
+  }
   VirtualAir air(cfgs, o);
   return air.run();
 }
@@ -270,6 +291,36 @@ TEST(ConservativeStation, DigiMeshStringEqualsTheVirtualAir) {
     std::printf("digimesh seed %llu: %llu frames, %llu promise-only messages\n",
                 static_cast<unsigned long long>(seed), static_cast<unsigned long long>(c.frames),
                 static_cast<unsigned long long>(c.promise_messages));
+  }
+}
+
+// Digi's throughput test (a saturating source behind the BHA's UART, relay/
+// serial_throughput.hpp) with both firmwares: the engine refills its MCU queue whenever an
+// event frees room, so the refills must land at the same model times under promises as in the
+// virtual air, and the promises must hold with payloads that no schedule announced.
+TEST(ConservativeStation, SaturatingFeedEqualsTheVirtualAir) {
+  for (const Firmware fw : {Firmware::xbee_802154, Firmware::digimesh}) {
+    Scenario s = pipe_string(4);
+    StationConfigOptions o;
+    o.firmware = fw;
+    o.route = RoutePolicy::fixed();
+    fit_scenario_to_firmware(s, fw);
+    if (fw == Firmware::digimesh) s.packing.encoding = SampleEncoding::adis16488a_16;
+    const auto cfgs = derive_station_configs(s, o);
+    const auto sp = synthetic_stream_for(s);
+    const TimeNs d = 2'000'000'000;
+    const std::uint64_t packets = 120;
+    const auto v = run_virtual(cfgs, sp, d, packets);
+    ASSERT_GT(v.stream.delivered, 50u) << firmware_name(fw);
+    for (std::uint64_t seed : {31u, 32u}) {
+      const auto c = run_conservative(cfgs, sp, d, seed, 0, packets);
+      expect_equal(v, c);
+      std::printf("%s saturated, seed %llu: %llu delivered, %llu frames, %llu promise-only\n",
+                  std::string(firmware_name(fw)).c_str(), static_cast<unsigned long long>(seed),
+                  static_cast<unsigned long long>(c.stream.delivered),
+                  static_cast<unsigned long long>(c.frames),
+                  static_cast<unsigned long long>(c.promise_messages));
+    }
   }
 }
 
