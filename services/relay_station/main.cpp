@@ -73,6 +73,26 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--rate-hz", rate_hz, "Synthetic sample rate (default: the scenario's)");
   app.add_option("--seed", seed, "RNG seed (station k uses seed + k)")->capture_default_str();
+  std::string firmware = "802.15.4";
+  app.add_option("--firmware", firmware,
+                 "XBee firmware of every station of the string: 802.15.4 (an MCU at each relay "
+                 "reads RX frames and writes TX requests) or digimesh (the module routes by "
+                 "itself: network ACKs, route discovery, 73-octet payloads; relay/digimesh.hpp)")
+      ->check(CLI::IsMember({"802.15.4", "digimesh"}))
+      ->capture_default_str();
+  int api_mode = 1;
+  app.add_option("--api-mode", api_mode, "XBee AP at the ends: 1 unescaped, 2 escaped")
+      ->check(CLI::IsMember({1, 2}))
+      ->capture_default_str();
+  bool host_waits = false;
+  app.add_flag("--host-waits-tx-status", host_waits,
+               "Every MCU writes its next TX request only once the previous TX status is back");
+  uint64_t saturate_packets = 0;
+  app.add_option("--saturate-packets", saturate_packets,
+                 "Synthetic source: Digi's throughput test instead of the stream's schedule: "
+                 "this many packets into the BHA's UART as fast as flow control allows "
+                 "(0: the schedule)")
+      ->capture_default_str();
   app.add_flag("--fixed-routes", fixed_routes,
                "Never route around a silent next hop (XBee 802.15.4 firmware: fixed DH/DL)");
   app.add_option("--queue", queue, "Store-and-forward queue capacity")->capture_default_str();
@@ -115,11 +135,23 @@ int main(int argc, char** argv) {
                    "navigator run on the wall clock; use --pace real, or --source synthetic\n");
       return 2;
     }
-    const auto scenario = relay::load_scenario_file(scenario_path);
+    auto scenario = relay::load_scenario_file(scenario_path);
     relay::StationConfigOptions copt;
     copt.seed = seed;
     copt.queue_capacity = queue;
+    copt.firmware = *relay::parse_firmware(firmware);
+    copt.serial.api_mode =
+        api_mode == 2 ? relay::XbeeApiMode::escaped : relay::XbeeApiMode::unescaped;
+    copt.serial.host_waits_tx_status = host_waits;
+    relay::fit_scenario_to_firmware(scenario, copt.firmware);
     if (fixed_routes) copt.route = relay::RoutePolicy::fixed();
+    if (saturate_packets > 0) {
+      if (source != "synthetic") {
+        std::fprintf(stderr, "ridanet-relay: --saturate-packets needs --source synthetic\n");
+        return 2;
+      }
+      opt.saturate_packets = saturate_packets;
+    }
     auto configs = relay::derive_station_configs(scenario, copt);
     int first = 0, last = 0;
     if (!parse_range(stations_arg, first, last) || last >= static_cast<int>(configs.size())) {

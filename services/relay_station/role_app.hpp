@@ -28,6 +28,10 @@ class RoleApp {
   }
   // The run starts at model time `now_ns` (the engine exists from here on).
   virtual void start(relay::TimeNs now_ns) = 0;
+  // Once the engine exists (after start): an app may hand it a saturating source
+  // (relay::Station::set_uplink_feed) that takes payloads until model time `end_ns`.
+  virtual void attach(relay::Station& /*engine*/, relay::TimeNs /*now_ns*/,
+                      relay::TimeNs /*end_ns*/) {}
   // Hands the engine what is due at `now_ns` (packets ready, commands received).
   virtual void poll(relay::TimeNs now_ns, relay::Station& engine) = 0;
   // The earliest model time poll() has work without new input (relay::kNever: none).

@@ -30,6 +30,11 @@ void put_promise(RadioFrame& r, const relay::PromiseMessage& m) {
   r.need_ns = to_wire(m.need_ns);
 }
 
+// RadioFrame::firmware (idl/ridanet.idl).
+uint8_t firmware_code(relay::Firmware f) {
+  return f == relay::Firmware::digimesh ? 1 : 0;
+}
+
 }  // namespace
 
 StationAir::StationAir(bus::Participant& p, const relay::StationConfig& cfg, Doorbell& bell)
@@ -41,6 +46,18 @@ StationAir::StationAir(bus::Participant& p, const relay::StationConfig& cfg, Doo
   if (heard.empty()) return;
   bus::Reader<RadioFrame>::Handlers hs;
   hs.on_data = [this, &bell](const RadioFrame& f, const bus::SampleInfo&) {
+    if (f.firmware != firmware_code(cfg_.firmware)) {
+      {
+        std::lock_guard lk(mu_);
+        if (!mismatch_)
+          mismatch_ = FirmwareMismatch{static_cast<int>(f.station_id),
+                                       f.firmware == firmware_code(relay::Firmware::digimesh)
+                                           ? relay::Firmware::digimesh
+                                           : relay::Firmware::xbee_802154};
+      }
+      bell.ring();
+      return;  // its frames mean something else under this firmware: never into the engine
+    }
     Heard h;
     h.promise.station = static_cast<int>(f.station_id);
     h.promise.promise = {to_model(f.promise_any_ns), to_model(f.promise_uplink_ns),
@@ -84,6 +101,7 @@ void StationAir::transmit(const relay::AirFrame& f, const relay::PromiseMessage&
   last_write_mono_ns_ = kit::monotonic_ns();
   RadioFrame r;
   r.station_id = static_cast<uint32_t>(cfg_.index);
+  r.firmware = firmware_code(cfg_.firmware);
   r.frame_counter = frame_counter_++;
   r.tx_start_ns = static_cast<uint64_t>(f.start_ns);
   r.airtime_ns = static_cast<uint64_t>(f.airtime_ns);
@@ -98,6 +116,7 @@ void StationAir::promise(const relay::PromiseMessage& promise) {
   last_write_mono_ns_ = kit::monotonic_ns();
   RadioFrame r;
   r.station_id = static_cast<uint32_t>(cfg_.index);
+  r.firmware = firmware_code(cfg_.firmware);
   r.frame_counter = frame_counter_;
   put_promise(r, promise);
   writer_.write(r);
@@ -113,8 +132,13 @@ bool StationAir::keepalive_due(int64_t mono_ns) const {
 // stopped idle writer, while a Fast reader recovered in 1 ms).
 void StationAir::keepalive_if_due(int64_t mono_ns) {
   if (mono_ns - last_write_mono_ns_ < kKeepaliveAfterNs) return;
+  keepalive_now(mono_ns);
+}
+
+void StationAir::keepalive_now(int64_t mono_ns) {
   RadioFrame r;
   r.station_id = static_cast<uint32_t>(cfg_.index);
+  r.firmware = firmware_code(cfg_.firmware);
   r.frame_counter = frame_counter_;
   writer_.write(r);
   last_write_mono_ns_ = mono_ns;
@@ -122,6 +146,11 @@ void StationAir::keepalive_if_due(int64_t mono_ns) {
 
 int64_t StationAir::next_keepalive_mono_ns() const {
   return last_write_mono_ns_ + kKeepaliveAfterNs;
+}
+
+std::optional<StationAir::FirmwareMismatch> StationAir::firmware_mismatch() const {
+  std::lock_guard lk(mu_);
+  return mismatch_;
 }
 
 std::vector<StationAir::Heard> StationAir::take_heard() {

@@ -37,8 +37,9 @@ class StationAir {
   // True when the station has been silent on air for a third of its lease (a promise is due
   // as its keep-alive).
   [[nodiscard]] bool keepalive_due(int64_t mono_ns) const;
-  // Before the run: an empty keep-alive (no promise yet).
+  // Before the run: an empty keep-alive (no promise yet), when due or now.
   void keepalive_if_due(int64_t mono_ns);
+  void keepalive_now(int64_t mono_ns);
   [[nodiscard]] int64_t next_keepalive_mono_ns() const;
 
   // Loop thread. Frames and promises heard since the last call, in arrival order per sender.
@@ -55,6 +56,13 @@ class StationAir {
   // Loop thread: whether neighbour `index` has a matched writer (as of the last
   // take_liveliness_changes).
   [[nodiscard]] bool matched(int index) const { return matched_.count(index) != 0; }
+  // A neighbour whose samples say it runs another firmware than this station (every sample
+  // carries its sender's; a string runs one firmware): who, and which firmware. Any thread.
+  struct FirmwareMismatch {
+    int neighbour = 0;
+    relay::Firmware firmware = relay::Firmware::xbee_802154;
+  };
+  [[nodiscard]] std::optional<FirmwareMismatch> firmware_mismatch() const;
 
  private:
   struct WriterEvent {
@@ -77,9 +85,10 @@ class StationAir {
   uint32_t frame_counter_ = 0;
   int64_t last_write_mono_ns_ = 0;
 
-  std::mutex mu_;  // guards the two inboxes, filled by DDS threads
+  mutable std::mutex mu_;  // guards the inboxes and the mismatch, filled by DDS threads
   std::vector<Heard> heard_;
   std::vector<WriterEvent> events_;
+  std::optional<FirmwareMismatch> mismatch_;
 
   std::map<bus::EndpointHandle, WriterSeen> writers_;  // loop thread only
   std::map<int, bool> alive_reported_;

@@ -132,6 +132,34 @@ struct StationHost::Impl {
   std::unique_ptr<kit::RunFollower> follower;  // on the first station's participant
   std::atomic<bool> stop{false};
   WakeLag lag;
+  int exit_code = 0;
+
+  static constexpr int64_t kRefusalLinger_ns = 1'000'000'000;
+  // A neighbour on another firmware: its frames cannot be read as this station's, so the
+  // string is refused rather than run with nonsense on its air (exit 2).
+  bool firmware_refused() {
+    for (auto& h : stations) {
+      const auto m = h->air->firmware_mismatch();
+      if (!m) continue;
+      fmt::print(stderr,
+                 "ridanet-relay: station {} runs firmware {} but its neighbour {} runs {}: one "
+                 "string runs one firmware; start every relay with the same --firmware "
+                 "(ridanet up --firmware passes one to all)\n",
+                 h->cfg.index, relay::firmware_name(h->cfg.firmware), m->neighbour,
+                 relay::firmware_name(m->firmware));
+      exit_code = 2;
+      // Stay on the air a moment longer, so the neighbour that has not heard this station yet
+      // does (and refuses too) rather than waiting for a start that will not come.
+      const int64_t until = monotonic_ns() + kRefusalLinger_ns;
+      for (auto& other : stations) other->air->keepalive_now(monotonic_ns());
+      while (!stop && monotonic_ns() < until) {
+        write_keepalives(monotonic_ns());
+        bell.wait_until(steady_at(until));
+      }
+      return true;
+    }
+    return false;
+  }
 
   std::unique_ptr<RoleApp> make_app(const relay::StationConfig& cfg, bus::Participant& p) {
     const bool bha = cfg.role == relay::StationRole::bha;
@@ -140,11 +168,12 @@ struct StationHost::Impl {
       case Source::none:
         return nullptr;
       case Source::synthetic: {
-        if (bha) return std::make_unique<SyntheticLoadBha>(opt.stream);
+        if (bha) return std::make_unique<SyntheticLoadBha>(opt.stream, opt.saturate_packets);
         if (!surface) return nullptr;
         const double loss_timeout_s = std::max(
             opt.loss_timeout_s, opt.loss_timeout_per_hop_s * static_cast<double>(cfg.index));
-        return std::make_unique<SyntheticLoadSurface>(p, opt.stream, loss_timeout_s);
+        return std::make_unique<SyntheticLoadSurface>(p, opt.stream, loss_timeout_s,
+                                                      opt.saturate_packets);
       }
       case Source::capsule: {
         if (bha) return std::make_unique<BhaBridge>(p, opt.bridge, bell);
@@ -269,7 +298,7 @@ struct StationHost::Impl {
     int64_t next_stats = 0;
     bool first = true;
     for (;;) {
-      if (stop) return std::nullopt;
+      if (stop || firmware_refused()) return std::nullopt;
       collect_liveliness();
       const int64_t mono = monotonic_ns();
       if (mono >= next_stats) {
@@ -356,7 +385,7 @@ struct StationHost::Impl {
     const auto period = static_cast<int64_t>(opt.stats_period_s * 1e9);
     bool late = false;
     const auto start = wait_for_start(late);
-    if (!start) return 0;
+    if (!start) return exit_code;
     const ModelClock clock = *start;
     // Wait for the epoch itself without spinning (the doorbell may ring meanwhile).
     while (!stop && monotonic_ns() < clock.epoch_ns()) bell.wait_until(steady_at(clock.epoch_ns()));
@@ -381,6 +410,7 @@ struct StationHost::Impl {
           std::chrono::duration<double>(topics::kStationLease).count() * clock.scale() * 1e9);
       h->sync = std::make_unique<relay::ConservativeStation>(h->cfg, t0, end, h->submitter.get(),
                                                              lease_ns);
+      if (h->app) h->app->attach(h->sync->engine(), t0, end);
       // Discovery before the start: every neighbour the launcher saw matched is present.
       for (const auto& n : h->cfg.neighbours)
         if (h->air->matched(n.index)) h->sync->set_present(n.index, true, t0);
@@ -393,6 +423,7 @@ struct StationHost::Impl {
       const TimeNs pace = opt.pace == Pace::max ? relay::kNever : clock.model_at(mono);
       collect_liveliness();
       if (stop || follower->stopping()) break;
+      if (firmware_refused()) return exit_code;
       for (auto& h : stations) turn(*h, pace, monotonic_ns());
       bool all_finished = true;
       for (auto& h : stations) all_finished = all_finished && h->sync->finished();

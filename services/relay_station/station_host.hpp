@@ -10,6 +10,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,8 +57,11 @@ struct HostOptions {
   double stats_period_s = 0.5;
   Source source = Source::synthetic;
   relay::SyntheticStreamParams stream;  // synthetic
-  BridgeParams bridge;                  // capsule, BHA end
-  SurfaceParams surface;                // capsule, surface end
+  // Synthetic: Digi's throughput test instead of the stream's schedule (this many packets
+  // into the BHA's UART as fast as flow control allows; SyntheticLoadBha).
+  std::optional<uint64_t> saturate_packets;
+  BridgeParams bridge;    // capsule, BHA end
+  SurfaceParams surface;  // capsule, surface end
   // The surface's log of every sample it delivered (capsule source; empty: none). `ridanet
   // verify` compares it with the capsule's own log.
   std::string delivered_log_path;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 
 #include "relay/station_config.hpp"
 #include "relay/stream_accounting.hpp"
@@ -14,11 +15,18 @@
 
 namespace ridanet::station {
 
+// `saturate_packets` set: Digi's throughput test instead of the stream's schedule: that many
+// packets, handed to the radio whenever its MCU queue has room (relay::Station's uplink feed,
+// as the virtual air's saturating source does).
 class SyntheticLoadBha final : public RoleApp {
  public:
-  explicit SyntheticLoadBha(relay::SyntheticStreamParams params) : params_(params) {}
+  SyntheticLoadBha(relay::SyntheticStreamParams params, std::optional<uint64_t> saturate_packets)
+      : params_(params), saturate_packets_(saturate_packets) {}
   void start(relay::TimeNs now_ns) override;
-  [[nodiscard]] Submits submits() const override { return Submits::scheduled; }
+  void attach(relay::Station& engine, relay::TimeNs now_ns, relay::TimeNs end_ns) override;
+  [[nodiscard]] Submits submits() const override {
+    return saturate_packets_ ? Submits::none : Submits::scheduled;
+  }
   [[nodiscard]] relay::Direction submit_direction() const override {
     return relay::Direction::uplink;
   }
@@ -28,14 +36,17 @@ class SyntheticLoadBha final : public RoleApp {
 
  private:
   relay::SyntheticStreamParams params_;
+  std::optional<uint64_t> saturate_packets_;
   std::unique_ptr<relay::SyntheticSource> source_;
 };
 
 class SyntheticLoadSurface final : public RoleApp {
  public:
   // Loss timeout: model seconds before an undelivered sequence counts missing.
+  // `saturate_packets`: the BHA runs the throughput test (all of them count as sent at the
+  // start; nothing is missing for lack of time, only behind a later delivery).
   SyntheticLoadSurface(bus::Participant& p, relay::SyntheticStreamParams params,
-                       double loss_timeout_s);
+                       double loss_timeout_s, std::optional<uint64_t> saturate_packets);
   void start(relay::TimeNs now_ns) override;
   void poll(relay::TimeNs now_ns, relay::Station& engine) override;
   [[nodiscard]] relay::TimeNs next_due_ns() const override;
@@ -52,6 +63,8 @@ class SyntheticLoadSurface final : public RoleApp {
   std::unique_ptr<relay::StreamAccounting> accounting_;
   bus::Writer<ridanet::StreamStats> stats_;
   uint64_t route_changes_ = 0;
+  std::optional<uint64_t> saturate_packets_;
+  relay::TimeNs last_delivery_ns_ = 0;
 };
 
 }  // namespace ridanet::station

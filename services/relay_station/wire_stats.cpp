@@ -55,6 +55,7 @@ ridanet::StreamStats to_stream_stats(const relay::StreamStats& st, const StreamR
   out.latency_p99_ms = st.latency.p99_ms;
   out.latency_max_ms = st.latency.max_ms;
   out.route_changes = ctx.route_changes;
+  out.last_delivery_ns = ctx.last_delivery_ns;
   return out;
 }
 

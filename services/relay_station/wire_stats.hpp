@@ -25,6 +25,7 @@ struct StreamReportContext {
   uint64_t report_time_ns = 0;
   double offered_bps = 0.0;  // the source's nominal rate (packet bits / packet interval)
   uint32_t route_changes = 0;
+  uint64_t last_delivery_ns = 0;  // model time of the last delivery (0: none)
 };
 ridanet::StreamStats to_stream_stats(const relay::StreamStats& st, const StreamReportContext& ctx);
 
