@@ -97,6 +97,37 @@ TEST(DrillString, RefusesAChainTheLinkBudgetCannotClose) {
   EXPECT_NE(log.find("--force"), std::string::npos) << log;
 }
 
+// Two relays started by hand on different firmware (the launcher passes one --firmware to all):
+// each hears the other's keep-alives before the run, names the neighbour and both firmwares,
+// and exits 2 without waiting for a start.
+TEST(DrillString, RefusesAStringOfMixedFirmware) {
+  const auto dir = fresh_dir("firmware");
+  const auto scenario = (dir / "two.toml").string();
+  auto lb = ChildProcess({kRidanet, "linkbudget", "--stations", "2", "--spacing-m", "9.14",
+                          "--save-scenario", scenario},
+                         (dir / "lb.log").string());
+  ASSERT_TRUE(lb.wait_exit(30s));
+  const std::string relay = std::string(RIDANET_BIN_DIR) + "/ridanet-relay";
+  ChildProcess a({relay, "--scenario", scenario, "--station", "0", "--source", "none", "--firmware",
+                  "digimesh"},
+                 (dir / "relay-0.log").string());
+  ChildProcess b({relay, "--scenario", scenario, "--station", "1", "--source", "none", "--firmware",
+                  "802.15.4"},
+                 (dir / "relay-1.log").string());
+  ASSERT_TRUE(a.wait_exit(30s)) << slurp((dir / "relay-0.log").string());
+  ASSERT_TRUE(b.wait_exit(30s)) << slurp((dir / "relay-1.log").string());
+  EXPECT_TRUE(WIFEXITED(a.exit_status()) && WEXITSTATUS(a.exit_status()) == 2);
+  EXPECT_TRUE(WIFEXITED(b.exit_status()) && WEXITSTATUS(b.exit_status()) == 2);
+  const auto log0 = slurp((dir / "relay-0.log").string());
+  EXPECT_NE(log0.find("station 0 runs firmware digimesh but its neighbour 1 runs 802.15.4"),
+            std::string::npos)
+      << log0;
+  const auto log1 = slurp((dir / "relay-1.log").string());
+  EXPECT_NE(log1.find("station 1 runs firmware 802.15.4 but its neighbour 0 runs digimesh"),
+            std::string::npos)
+      << log1;
+}
+
 // O-QPSK BER (IEEE 802.15.4-2006 E.4.1.8, as DESIGN.md gives it), written here independently of
 // relay/oqpsk_ber.cpp, for the ACK's PER.
 double oqpsk_ber(double sinr_db) {

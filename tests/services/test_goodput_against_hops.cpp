@@ -3,10 +3,13 @@
 // seed: with conservative synchronisation the DDS run is not another sample of the model's
 // distribution but the same run, counter for counter. One ridanet-relay per station, in this
 // test's own network namespace, at --pace max (as fast as the promises allow) and at --pace
-// real, on cyclonedds, fastdds and a mixed string.
+// real, on cyclonedds, fastdds and a mixed string; with the 802.15.4 firmware (MCU relays) and
+// the DigiMesh one (module routing, network ACKs); and `ridanet throughput --dds` against
+// `ridanet throughput` in the virtual air.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -117,6 +120,94 @@ TEST_P(DdsEqualsVirtualAir, MarginalSaturatedStringAtPaceMaxAndReal) {
 INSTANTIATE_TEST_SUITE_P(Vendors, DdsEqualsVirtualAir,
                          ::testing::Values("cyclonedds", "fastdds", "mixed"),
                          [](const auto& i) { return i.param; });
+
+class DigiMeshDdsEqualsVirtualAir : public ::testing::TestWithParam<std::string> {};
+
+// A saturated string under the DigiMesh firmware: relays route in the module (no MCU, no
+// UART), every packet waits for its network ACK from the surface, and the BHA's queue
+// overflows behind its one network transaction at a time. DigiMesh routes hop by hop to the
+// nearest station, so the hops are made marginal (every link weakened to 0.3 dB over the
+// sensitivity at 15 m: MAC retries, FCS errors; the 30 m links no longer close). Pace max
+// only (the paced case is the 802.15.4 one's above).
+TEST_P(DigiMeshDdsEqualsVirtualAir, MarginalSaturatedStringAtPaceMax) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("ridanet_equal_dm_" + GetParam());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto base = (dir / "base.toml").string();
+  const auto lb =
+      run_ridanet("linkbudget --stations 5 --spacing-m 15 --json --save-scenario " + base);
+  ASSERT_EQ(lb.exit_code, 0) << lb.err;
+  const double margin_db = nlohmann::json::parse(lb.out)["hops"][0]["margin_db"].get<double>();
+  std::string toml = slurp_file(base);
+  const std::string key = "extra_loss_db = 0.0";
+  const auto at = toml.find(key);
+  ASSERT_NE(at, std::string::npos) << toml;
+  toml.replace(at, key.size(), "extra_loss_db = " + std::to_string(margin_db - 0.3));
+  const auto weak = (dir / "weak.toml").string();
+  std::ofstream(weak) << toml;
+  const Case c{"digimesh",
+               {"--scenario", weak, "--source", "synthetic", "--rate-hz", "400", "--duration", "3",
+                "--seed", "3", "--firmware", "digimesh"}};
+  const auto v = virtual_run(c, dir);
+  ASSERT_EQ(v.at("run").at("firmware"), "digimesh");
+  ASSERT_GT(total(v, "retries"), 10u);
+  ASSERT_GT(total(v, "frames_rx_fcs_error"), 5u);
+  ASSERT_GT(total(v, "drops_queue_full"), 10u);
+  expect_same_run(v, dds_run(c, GetParam(), "max", dir), GetParam() + " digimesh pace max");
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, DigiMeshDdsEqualsVirtualAir,
+                         ::testing::Values("cyclonedds", "fastdds", "mixed"),
+                         [](const auto& i) { return i.param; });
+
+nlohmann::json throughput(const std::string& args) {
+  const auto r = run_ridanet("throughput " + args + " --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+// `ridanet throughput --dds` runs Digi's test over relay processes: the same figures as the
+// virtual air for the same seeds, run for run, and one hop held to what the BHA's UART carries
+// (Transmit Request 0x10 of 14 + payload frame-data octets + 4 framing at 115 200 baud, 8N1:
+// 90000991 "API operation").
+void expect_same_throughput(const std::string& firmware, int hops, const std::string& bytes,
+                            const std::string& dds) {
+  const std::string args = "--firmware " + firmware + " --hops " + std::to_string(hops) +
+                           " --bytes " + bytes + " --baud 115200 --seeds 2";
+  const auto v = throughput(args);
+  const fs::path work =
+      fs::path(::testing::TempDir()) / ("ridanet_tp_" + firmware + std::to_string(hops) + dds);
+  const auto d = throughput(args + " --dds " + dds + " --work-dir " + work.string());
+  const std::string what = firmware + " " + std::to_string(hops) + " hop(s) over " + dds;
+  EXPECT_EQ(d.at("air"), "dds") << what;
+  ASSERT_EQ(d.at("runs").size(), v.at("runs").size()) << what;
+  for (std::size_t k = 0; k < v.at("runs").size(); ++k) {
+    const auto& rv = v["runs"][k];
+    const auto& rd = d["runs"][k];
+    EXPECT_EQ(rd.at("delivered_packets"), rv.at("delivered_packets")) << what << " seed " << k + 1;
+    EXPECT_DOUBLE_EQ(rd.at("elapsed_s").get<double>(), rv.at("elapsed_s").get<double>())
+        << what << " seed " << k + 1;
+    EXPECT_DOUBLE_EQ(rd.at("goodput_bps").get<double>(), rv.at("goodput_bps").get<double>())
+        << what << " seed " << k + 1;
+  }
+  for (const char* key : {"goodput_bps", "goodput_min_bps", "goodput_max_bps", "elapsed_s"})
+    EXPECT_DOUBLE_EQ(d.at(key).get<double>(), v.at(key).get<double>()) << what << " " << key;
+  std::printf("%s: goodput %.1f kb/s (%.1f-%.1f), virtual air %.1f kb/s\n", what.c_str(),
+              d["goodput_bps"].get<double>() / 1e3, d["goodput_min_bps"].get<double>() / 1e3,
+              d["goodput_max_bps"].get<double>() / 1e3, v["goodput_bps"].get<double>() / 1e3);
+}
+
+TEST(ThroughputOverDds, DigiMeshOneAndThreeHopsEqualTheVirtualAir) {
+  expect_same_throughput("digimesh", 1, "7000", "cyclonedds");
+  expect_same_throughput("digimesh", 3, "7000", "mixed");
+  const auto one = throughput("--firmware digimesh --hops 1 --bytes 7000 --baud 115200");
+  const double p = one.at("packet_octets").get<double>();
+  EXPECT_LE(one.at("goodput_bps").get<double>(), p * 8.0 / ((p + 18.0) * 10.0 / 115200.0));
+}
+
+TEST(ThroughputOverDds, XBee802154ThreeHopsEqualTheVirtualAir) {
+  expect_same_throughput("802.15.4", 3, "8800", "fastdds");
+}
 
 // Saturated goodput over 1 and 3 hops (XBee 802.15.4 settings: fixed next hops, MAC ACKs,
 // 115 200-baud UART, 9.14 m in 5" pipe): the DDS string's is the virtual air's for the same

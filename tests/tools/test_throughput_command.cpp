@@ -2,7 +2,7 @@
 // goodput_max_bps, elapsed_s), one hop bounded by what a 115 200-baud UART carries (8N1, 9
 // octets of TX16/RX16 framing around each packet: XBee 802.15.4 manual 90000982), fewer bits
 // per second with more hops, the DigiMesh preset likewise bounded by its own UART frames, bad
-// input exits 2.
+// input exits 2. (--dds runs: tests/services/test_goodput_against_hops.cpp.)
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -82,8 +82,9 @@ TEST(ThroughputCommand, BadOrUnsupportedInputExits2) {
   EXPECT_EQ(run_ridanet("throughput --firmware zigbee --hops 1 --bytes 10 --baud 115200").exit_code,
             2);
   const auto dds = run_ridanet(
-      "throughput --firmware 802.15.4 --hops 1 --bytes 10 --baud 115200 --dds cyclonedds");
+      "throughput --firmware 802.15.4 --hops 1 --bytes 10 --baud 115200 --dds opensplice");
   EXPECT_EQ(dds.exit_code, 2);
+  EXPECT_NE(dds.err.find("cyclonedds, fastdds or mixed"), std::string::npos) << dds.err;
   EXPECT_EQ(run_ridanet("throughput --help").exit_code, 0);
 }
 

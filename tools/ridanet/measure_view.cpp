@@ -205,7 +205,8 @@ nlohmann::json summary_json(const std::vector<StreamStats>& streams,
          {"goodput_bps", s.goodput_bps},
          {"latency_ms",
           {{"p50", s.latency_p50_ms}, {"p99", s.latency_p99_ms}, {"max", s.latency_max_ms}}},
-         {"route_changes", s.route_changes}});
+         {"route_changes", s.route_changes},
+         {"last_delivery_s", static_cast<double>(s.last_delivery_ns) * 1e-9}});
   j["stations"] = nlohmann::json::array();
   for (const auto& v : stations) j["stations"].push_back(station_json(v));
   const auto f = fidelity(stations);

@@ -6,6 +6,7 @@
 // is stopped on Ctrl-C, on --duration, and dies with the launcher if the launcher is killed
 // (PR_SET_PDEATHSIG).
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -66,6 +67,10 @@ struct UpOptions {
   uint64_t seed = 1;
   std::size_t queue = 32;
   bool fixed_routes = false;
+  std::string firmware = "802.15.4";
+  int api_mode = 1;
+  uint64_t saturate_packets = 0;
+  bool host_waits_tx_status = false;
   std::string pace = "real";
   // Capsule source: the sensor, and the navigator's stop plan.
   std::string imu = "memsense";
@@ -151,14 +156,16 @@ void run_up_virtual(const UpOptions& o, const relay::Scenario& s, const relay::C
   if (!o.quiet)
     fmt::print(stderr, "ridanet up: {} stations in the virtual air, {:.0f} s (model)\n", s.stations,
                duration_s);
-  const auto r = run_virtual_air(s, {duration_s, o.seed, o.queue, o.fixed_routes});
+  const auto r = run_virtual_air(s, {duration_s, o.seed, o.queue, o.fixed_routes, o.firmware,
+                                     o.api_mode, o.saturate_packets, o.host_waits_tx_status});
   std::vector<StationView> views;
   for (const auto& st : r.stations) views.push_back({st, 0.0});
   auto j = summary_json(r.streams, views, r.model_time_s);
   j["run"] = {
       {"scenario", s.name},           {"run_dir", dir.string()}, {"air", "virtual"},
       {"stations", s.stations},       {"hops", s.stations - 1},  {"duration_s", r.model_time_s},
-      {"wall_time_s", r.wall_time_s}, {"seed", o.seed},          {"fixed_routes", o.fixed_routes}};
+      {"wall_time_s", r.wall_time_s}, {"seed", o.seed},          {"fixed_routes", o.fixed_routes},
+      {"firmware", o.firmware}};
   j["link_budget"] = link_budget_json(budget);
   write_summary(o, dir, j);
   if (!o.quiet) {
@@ -218,6 +225,10 @@ Plan plan_run(UpOptions& o) {
       throw Exit{2};
     }
   }
+  if (o.saturate_packets > 0 && o.source != "synthetic") {
+    fmt::print(stderr, "ridanet up: --saturate-packets needs --source synthetic\n");
+    throw Exit{2};
+  }
   pl.budget = relay::evaluate_chain(pl.scenario, o.seed);
   if (!pl.budget.connected) {
     for (const auto& h : pl.budget.hops)
@@ -256,6 +267,10 @@ void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& g
   lo.seed = o.seed;
   lo.queue = o.queue;
   lo.fixed_routes = o.fixed_routes;
+  lo.firmware = o.firmware;
+  lo.api_mode = o.api_mode;
+  lo.saturate_packets = o.saturate_packets;
+  lo.host_waits_tx_status = o.host_waits_tx_status;
   lo.time_scale = o.time_scale;
   lo.pace = o.pace;
   lo.imu = o.imu;
@@ -309,7 +324,14 @@ double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessG
       const auto& c = group.children()[static_cast<std::size_t>(exited)];
       fmt::print(stderr, "ridanet up: {} exited during start-up (status {}); see {}\n", c.spec.name,
                  c.status, c.spec.log_path);
-      throw Exit{1};
+      // Its last words say why (a refused string, a bad scenario): show them here too.
+      std::ifstream log(c.spec.log_path);
+      std::string line, last;
+      while (std::getline(log, line))
+        if (!line.empty()) last = line;
+      if (!last.empty()) fmt::print(stderr, "ridanet up: {}: {}\n", c.spec.name, last);
+      // A relay that refuses its input (exit 2) makes the run's input bad, not the run.
+      throw Exit{WIFEXITED(c.status) && WEXITSTATUS(c.status) == 2 ? 2 : 1};
     }
     watch.stations.wait_until([&] { return interrupted || watch.ready(n) != shown; },
                               steady_clock::now() + milliseconds(200));
@@ -412,6 +434,10 @@ void run_up(UpOptions& o) {
   int64_t last_progress_mono = monotonic_ns();
   int64_t last_progress_model = -1;
   bool finished = false;
+  // The throughput test is over once the surface has every packet: the string has nothing left
+  // to carry, and a DigiMesh string would otherwise exchange promises until the duration ends
+  // (its network ACKs and route requests can go either way, so its promises never run out).
+  bool all_delivered = false;
   while (!interrupted) {
     const int exited = group.wait_any(milliseconds(0));
     if (exited >= 0) {
@@ -424,6 +450,11 @@ void run_up(UpOptions& o) {
       finished = true;
       break;
     }
+    if (o.saturate_packets > 0)
+      if (auto st = watch.streams.get(1); st && st->delivered >= o.saturate_packets) {
+        all_delivered = true;
+        break;
+      }
     if (progress.min_model_ns > last_progress_model) {
       last_progress_model = progress.min_model_ns;
       last_progress_mono = monotonic_ns();
@@ -507,6 +538,7 @@ void run_up(UpOptions& o) {
               {"time_scale", o.time_scale},
               {"pace", o.pace},
               {"finished", finished},
+              {"stopped_all_delivered", all_delivered},
               // How far behind the wall clock the string fell: the worst overdue decision of
               // any station (pace real), and how long after the wall clock's end the last
               // station finished (model s).
@@ -514,6 +546,7 @@ void run_up(UpOptions& o) {
               {"end_lag_s", o.pace == "real" ? std::max(0.0, run_lag_s) : 0.0},
               {"wall_s", run_wall_s},
               {"fixed_routes", o.fixed_routes},
+              {"firmware", o.firmware},
               {"duration_s", static_cast<double>(stop_model) * 1e-9},
               {"startup_to_all_matched_s", startup_s},
               {"interrupted", interrupted.load()},
@@ -616,6 +649,23 @@ void add_up_command(CLI::App& app) {
   cmd->add_flag("--fixed-routes", o.fixed_routes,
                 "Never route around a silent next hop (XBee 802.15.4 firmware: fixed DH/DL)");
   cmd->add_option("--queue", o.queue, "Store-and-forward queue per station")->capture_default_str();
+  cmd->add_option("--firmware", o.firmware,
+                  "XBee firmware of every station: 802.15.4 (MCU relays) or digimesh (module "
+                  "routing, network ACKs, 73-octet payloads); a relay that hears another "
+                  "firmware refuses to start")
+      ->check(CLI::IsMember({"802.15.4", "digimesh"}))
+      ->capture_default_str();
+  cmd->add_option("--api-mode", o.api_mode, "XBee AP at the ends: 1 unescaped, 2 escaped")
+      ->check(CLI::IsMember({1, 2}))
+      ->capture_default_str();
+  cmd->add_flag("--host-waits-tx-status", o.host_waits_tx_status,
+                "Every MCU writes its next TX request only once the previous one's TX status "
+                "is back (the manual's advice in API mode), instead of whenever CTS allows");
+  cmd->add_option("--saturate-packets", o.saturate_packets,
+                  "Synthetic source: Digi's throughput test instead of the stream's schedule "
+                  "(this many packets into the BHA's UART as fast as flow control allows; "
+                  "ridanet throughput --dds runs it)")
+      ->capture_default_str();
   cmd->add_option("--pace", o.pace,
                   "real: the string never runs ahead of the wall clock x --time-scale; max: as "
                   "fast as the stations' promises allow (--source synthetic or none). Both give "

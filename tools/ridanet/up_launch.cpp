@@ -49,8 +49,15 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
               "--participant",
               o.participant,
               "--pace",
-              o.pace};
+              o.pace,
+              "--firmware",
+              o.firmware,
+              "--api-mode",
+              std::to_string(o.api_mode)};
     if (o.fixed_routes) c.argv.emplace_back("--fixed-routes");
+    if (o.host_waits_tx_status) c.argv.emplace_back("--host-waits-tx-status");
+    if (o.saturate_packets > 0)
+      c.argv.insert(c.argv.end(), {"--saturate-packets", std::to_string(o.saturate_packets)});
     c.log_path = log(c.name);
     out.push_back(std::move(c));
   }

@@ -18,6 +18,10 @@ struct VirtualRunOptions {
   uint64_t seed = 1;
   std::size_t queue = 32;
   bool fixed_routes = false;
+  std::string firmware = "802.15.4";
+  int api_mode = 1;
+  uint64_t saturate_packets = 0;  // the throughput test's packets (0: the stream's schedule)
+  bool host_waits_tx_status = false;
 };
 
 struct VirtualRunResult {
