@@ -68,6 +68,26 @@ TEST(ThroughputCommand, DigiMeshOneHopIsBoundedByItsUartFrames) {
   EXPECT_LT(g3, g);
 }
 
+// A host that waits for each Transmit Status (0x8B, 7 frame-data octets + 4 framing) before its
+// next Transmit Request (14 + payload + 4) no longer overlaps the UART with the air: each
+// packet costs at least both frames' serial time (10 bits an octet at 115 200 baud) plus its
+// data frame on the air (54 + payload octets of PSDU, 6 of SHR/PHR, 32 us an octet: 90002277
+// "Maximum payload", IEEE 802.15.4-2006 6.5.3) and its network ACK (54 + 6 octets).
+TEST(ThroughputCommand, HostWaitingForTxStatusPaysSerialAndAirInTurn) {
+  const auto overlap = run_json("--firmware digimesh --hops 1 --bytes 7000 --baud 115200");
+  const auto waits =
+      run_json("--firmware digimesh --hops 1 --bytes 7000 --baud 115200 --host-waits-tx-status");
+  EXPECT_TRUE(waits["host_waits_tx_status"].get<bool>());
+  const double p = waits["packet_octets"].get<double>();
+  const double octet_s = 10.0 / 115200.0;
+  const double per_packet_s =
+      (p + 18.0 + 11.0) * octet_s + (54.0 + p + 6.0) * 32e-6 + (54.0 + 6.0) * 32e-6;
+  const double g = waits["goodput_bps"].get<double>();
+  EXPECT_LE(g, p * 8.0 / per_packet_s);
+  EXPECT_LT(g, 0.6 * overlap["goodput_bps"].get<double>());
+  EXPECT_TRUE(waits["complete"].get<bool>());
+}
+
 TEST(ThroughputCommand, TextOutputHasTheFixedKeys) {
   const auto r = run_ridanet("throughput --firmware 802.15.4 --hops 1 --bytes 5000 --baud 115200");
   ASSERT_EQ(r.exit_code, 0) << r.err;
