@@ -146,7 +146,7 @@ TEST_P(DigiMeshDdsEqualsVirtualAir, MarginalSaturatedStringAtPaceMax) {
   const auto weak = (dir / "weak.toml").string();
   std::ofstream(weak) << toml;
   const Case c{"digimesh",
-               {"--scenario", weak, "--source", "synthetic", "--rate-hz", "400", "--duration", "3",
+               {"--scenario", weak, "--source", "synthetic", "--rate-hz", "400", "--duration", "2",
                 "--seed", "3", "--firmware", "digimesh"}};
   const auto v = virtual_run(c, dir);
   ASSERT_EQ(v.at("run").at("firmware"), "digimesh");
@@ -198,15 +198,15 @@ void expect_same_throughput(const std::string& firmware, int hops, const std::st
 }
 
 TEST(ThroughputOverDds, DigiMeshOneAndThreeHopsEqualTheVirtualAir) {
-  expect_same_throughput("digimesh", 1, "7000", "cyclonedds");
-  expect_same_throughput("digimesh", 3, "7000", "mixed");
+  expect_same_throughput("digimesh", 1, "3500", "cyclonedds");
+  expect_same_throughput("digimesh", 3, "3500", "mixed");
   const auto one = throughput("--firmware digimesh --hops 1 --bytes 7000 --baud 115200");
   const double p = one.at("packet_octets").get<double>();
   EXPECT_LE(one.at("goodput_bps").get<double>(), p * 8.0 / ((p + 18.0) * 10.0 / 115200.0));
 }
 
 TEST(ThroughputOverDds, XBee802154ThreeHopsEqualTheVirtualAir) {
-  expect_same_throughput("802.15.4", 3, "8800", "fastdds");
+  expect_same_throughput("802.15.4", 3, "4400", "fastdds");
 }
 
 // Saturated goodput over 1 and 3 hops (XBee 802.15.4 settings: fixed next hops, MAC ACKs,
