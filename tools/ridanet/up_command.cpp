@@ -494,10 +494,13 @@ void run_up(UpOptions& o) {
                        {"rss_mb", u->rss_mb}});
   const int64_t stop_mono = monotonic_ns();
   const auto stop_seen = steady_clock::now();
+  // Stopped because everything arrived: as far as every station has decided (at pace max the
+  // wall clock says nothing about model time).
   const int64_t stop_model =
-      finished ? static_cast<int64_t>(pl.duration_s * 1e9)
-               : std::max<int64_t>(0, std::min(clock.model_at(stop_mono),
-                                               watch.decided_progress(n).min_model_ns));
+      finished        ? static_cast<int64_t>(pl.duration_s * 1e9)
+      : all_delivered ? std::max<int64_t>(0, watch.decided_progress(n).min_model_ns)
+                      : std::max<int64_t>(0, std::min(clock.model_at(stop_mono),
+                                                      watch.decided_progress(n).min_model_ns));
   const double run_lag_s = static_cast<double>(monotonic_ns() - end) * 1e-9 * o.time_scale;
   rc.state = RunState::RUN_STOPPING;
   control.write(rc);
