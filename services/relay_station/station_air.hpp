@@ -38,8 +38,10 @@ class StationAir {
   // as its keep-alive).
   [[nodiscard]] bool keepalive_due(int64_t mono_ns) const;
   // Before the run: a keep-alive carrying the earliest model time the station may start at (0
-  // for a station of a run not started yet; a joining one's lower bound: set_prestart_ns).
+  // for a station of a run not started yet; a joining one's lower bound: set_prestart_ns), when
+  // due or now.
   void keepalive_if_due(int64_t mono_ns);
+  void keepalive_now(int64_t mono_ns);
   void set_prestart_ns(relay::TimeNs t) { prestart_ns_ = t; }
   [[nodiscard]] int64_t next_keepalive_mono_ns() const;
 
@@ -57,6 +59,13 @@ class StationAir {
   // Loop thread: whether neighbour `index` has a matched writer (as of the last
   // take_liveliness_changes).
   [[nodiscard]] bool matched(int index) const { return matched_.count(index) != 0; }
+  // A neighbour whose samples say it runs another firmware than this station (every sample
+  // carries its sender's; a string runs one firmware): who, and which firmware. Any thread.
+  struct FirmwareMismatch {
+    int neighbour = 0;
+    relay::Firmware firmware = relay::Firmware::xbee_802154;
+  };
+  [[nodiscard]] std::optional<FirmwareMismatch> firmware_mismatch() const;
 
  private:
   struct WriterEvent {
@@ -80,9 +89,10 @@ class StationAir {
   int64_t last_write_mono_ns_ = 0;
   relay::TimeNs prestart_ns_ = 0;
 
-  std::mutex mu_;  // guards the two inboxes, filled by DDS threads
+  mutable std::mutex mu_;  // guards the inboxes and the mismatch, filled by DDS threads
   std::vector<Heard> heard_;
   std::vector<WriterEvent> events_;
+  std::optional<FirmwareMismatch> mismatch_;
 
   std::map<bus::EndpointHandle, WriterSeen> writers_;  // loop thread only
   std::map<int, bool> alive_reported_;
