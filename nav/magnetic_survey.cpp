@@ -29,6 +29,31 @@ void RotationSurvey::add(const Eigen::Vector3d& mag_b, double theta) {
   }
 }
 
+void RotationSurvey::add_interval(const Eigen::Vector3d& mean_b, double theta_s, double theta_e,
+                                  std::size_t n) {
+  if (n == 0) return;
+  if (!started_) {
+    started_ = true;
+    start_angle_rad_ = theta_s;
+    next_boundary_rad_ = 2.0 * kPi;
+  }
+  const double nn = static_cast<double>(n);
+  const double delta = (theta_e - theta_s) / nn;
+  const double theta_c = theta_s + 0.5 * (nn + 1.0) * delta;
+  const double k =
+      std::abs(delta) < 1e-9 ? 1.0 : std::sin(0.5 * nn * delta) / (nn * std::sin(0.5 * delta));
+  // k > 0 while |theta_e - theta_s| < 2 pi, i.e. below 1800 deg/s at 5 Hz.
+  const Eigen::Vector3d unscaled(mean_b.x() / k, mean_b.y() / k, mean_b.z());
+  sum_ += nn * (Eigen::AngleAxisd(theta_c, Eigen::Vector3d::UnitZ()) * unscaled);
+  count_ += n;
+  if (std::abs(theta_e - start_angle_rad_) >= next_boundary_rad_) {
+    whole_sum_ = sum_;
+    whole_count_ = count_;
+    ++whole_revs_;
+    next_boundary_rad_ += 2.0 * kPi;
+  }
+}
+
 double RotationSurvey::revolutions() const {
   return whole_revs_;
 }

@@ -20,6 +20,8 @@
 // that does not average.
 #pragma once
 
+#include <cstddef>
+
 #include <Eigen/Core>
 
 #include "nav/magnetic_reference.hpp"
@@ -41,6 +43,17 @@ class RotationSurvey {
  public:
   void reset();
   void add(const Eigen::Vector3d& mag_b_ut, double encoder_angle_rad);
+  // One increment sample's magnetometer reading (nav/increment_integrator.hpp): the mean of the
+  // `sensor_samples` point readings in (start, end] while the capsule turned at a steady rate
+  // from encoder angle theta_start to theta_end. At 281.25 deg/s and 5 Hz that is 56 deg: the
+  // mean is Rz(-theta_c) K m_h, with the samples' centre angle theta_c = theta_start +
+  // (N + 1) delta / 2 (delta = (theta_end - theta_start) / N, half a sample past the interval's
+  // middle) and K = diag(k, k, 1), k = sin(N delta / 2) / (N sin(delta / 2)) (the Dirichlet
+  // kernel of N equally spaced angles). De-rotating by the interval's middle instead would turn
+  // the housing field by delta / 2 (0.94 deg at 150 Hz) in every interval alike: a heading
+  // error that rotation does not average. Counts as N samples.
+  void add_interval(const Eigen::Vector3d& mean_mag_b_ut, double theta_start_rad,
+                    double theta_end_rad, std::size_t sensor_samples);
   double revolutions() const;  // whole revolutions completed
   std::size_t samples() const { return whole_count_; }
   // Mean housing-frame field over the whole revolutions; zero before the first one.

@@ -74,4 +74,11 @@ Eigen::Vector3d MagnetometerModel::measure(const Eigen::Matrix3d& dcm_nb) {
   return m;
 }
 
+Eigen::Vector3d site_field_ned_ut(double latitude_rad, double longitude_rad, double height_m,
+                                  double declination_rad) {
+  const Eigen::Vector3d dipole = dipole_field_ned_ut(latitude_rad, longitude_rad, height_m);
+  return field_ned_from_declination_inclination(
+      dipole.norm(), declination_rad, std::atan2(dipole.z(), std::hypot(dipole.x(), dipole.y())));
+}
+
 }  // namespace ridanet::nav

@@ -45,6 +45,12 @@ Eigen::Vector3d dipole_field_ned_ut(double latitude_rad, double longitude_rad, d
 Eigen::Vector3d field_ned_from_declination_inclination(double total_ut, double declination_rad,
                                                        double inclination_rad);
 
+// The field the project's simulated sites use (the capsule service and the navigator's reference
+// alike): intensity and dip of the IGRF-13 dipole at the site, with the given declination (the
+// dipole's own is several degrees off; the thesis gives the lab's, §3.1.4).
+Eigen::Vector3d site_field_ned_ut(double latitude_rad, double longitude_rad, double height_m,
+                                  double declination_rad);
+
 struct MagnetometerParams {
   Eigen::Vector3d hard_iron_ut = Eigen::Vector3d::Zero();
   Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();

@@ -245,36 +245,17 @@ void Navigator::epoch(double t, std::optional<double> encoder_angle_rad) {
 }
 
 void Navigator::take_survey(double t) {
-  const MagnetometerAiding& ma = *config_.magnetometer;
   survey_done_ = true;
-  const Eigen::Matrix3d c_nb = mech_->state().q_nb.toRotationMatrix();
-  const double theta = last_encoder_.value_or(0.0);
-  const Eigen::Matrix3d c_nh =
-      c_nb * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose();
-  const Eigen::Vector3d m_h = survey_.mean_housing_field_ut();
-  const StateMatrix& p = filter_.p();
-  const double tilt_sigma =
-      std::sqrt(std::max(0.0, 0.5 * (p(kAttitude, kAttitude) + p(kAttitude + 1, kAttitude + 1))));
-  MagneticSurveyResult r;
-  r.time_s = t;
-  r.revolutions = survey_.revolutions();
-  r.quality = check_survey_quality(m_h, c_nh, ma.reference, ma.sensor, survey_.samples(),
-                                   tilt_sigma, ma.qc_sigmas);
-  r.heading = survey_heading(m_h, c_nh, ma.reference, ma.sensor, survey_.samples(), c_nb.col(2));
-  if (r.quality.passed()) {
-    Eigen::Matrix<double, 1, kStateCount> h = Eigen::Matrix<double, 1, kStateCount>::Zero();
-    h.block<1, 3>(0, kAttitude) = r.heading.h_attitude.transpose();
-    Eigen::Matrix<double, 1, 1> y, rr;
-    y(0) = r.heading.innovation_rad;
-    rr(0, 0) = r.heading.sigma_rad * r.heading.sigma_rad;
-    const UpdateResult u = filter_.update<1>(y, h, rr, ma.gate_nis);
-    if (u.accepted) {
+  const MagneticSurveyResult r =
+      apply_magnetic_survey(filter_, mech_->state().q_nb.toRotationMatrix(),
+                            last_encoder_.value_or(0.0), survey_, *config_.magnetometer, t);
+  if (r.attempted) {
+    if (r.applied) {
       ++counters_.updates_accepted;
       feed_back();
     } else {
       ++counters_.updates_rejected;
     }
-    r.applied = u.accepted;
   }
   last_survey_ = r;
 }

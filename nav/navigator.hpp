@@ -21,7 +21,7 @@
 #include "nav/attitude.hpp"
 #include "nav/error_state_filter.hpp"
 #include "nav/imu_measurement.hpp"
-#include "nav/magnetic_survey.hpp"
+#include "nav/magnetic_heading_update.hpp"
 #include "nav/mechanization.hpp"
 #include "nav/rida_update.hpp"
 #include "nav/stop_linearization.hpp"
@@ -43,23 +43,8 @@ struct TimeInterval {
 };
 
 // Magnetometer heading during an R-IDA stop: one survey per stop from the housing-frame field
-// averaged over whole revolutions (nav/magnetic_survey.hpp), field-quality checked, then one
-// heading update.
-struct MagnetometerAiding {
-  MagneticReference reference;
-  SurveySensorSigma sensor;
-  double survey_s = 60.0;    // rotation time averaged before the survey is taken
-  double qc_sigmas = 3.0;    // field-quality tolerance, in sigmas of the expected error
-  double gate_nis = 15.137;  // 99.99 %, 1 dof
-};
-
-struct MagneticSurveyResult {
-  double time_s = 0.0;
-  double revolutions = 0.0;
-  SurveyQuality quality;
-  SurveyHeading heading;
-  bool applied = false;  // passed the quality check and the innovation gate
-};
+// averaged over whole revolutions, field-quality checked, then one heading update
+// (nav/magnetic_heading_update.hpp: MagnetometerAiding, MagneticSurveyResult).
 
 struct NavigatorConfig {
   AidingMethod method = AidingMethod::kRida;

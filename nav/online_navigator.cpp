@@ -229,8 +229,63 @@ OnlineSurvey OnlineNavigator::snapshot(std::uint64_t time_ns) const {
   return v;
 }
 
+void OnlineNavigator::reset_magnetometer_survey() {
+  mag_survey_.reset();  // a survey averages one uninterrupted stretch of rotation
+  mag_survey_s_ = 0.0;
+  prev_spin_rate_.reset();
+}
+
+void OnlineNavigator::magnetometer_step(const OnlineSample& s, bool spinning, bool gap,
+                                        std::optional<double> encoder_rate) {
+  if (!config_.magnetometer || mag_done_this_stop_) return;
+  if (!spinning || !s.encoder_rad || !encoder_rate) {
+    reset_magnetometer_survey();
+    return;
+  }
+  const double t = ns_to_s(s.interval_ns);
+  // add_interval assumes a steady rate over the interval: the one that holds a start ramp, or
+  // follows a gap (whose lost intervals leave a hole in the revolutions), is left out; a few
+  // intervals left out of ~50 revolutions leave a fraction of a percent of the x/y hard iron.
+  // Steady: the rate agrees with the previous interval's to 1 % plus two encoder counts (the
+  // encoder's quantisation of both rates).
+  const double r = *encoder_rate;
+  const double count_rad = config_.encoder_sigma_rad * std::sqrt(12.0);
+  const bool steady = !gap && prev_.encoder_rad && prev_spin_rate_ &&
+                      std::abs(r - *prev_spin_rate_) <= 0.01 * std::abs(r) + 2.0 * count_rad / t;
+  prev_spin_rate_ = r;
+  if (!steady) return;
+  const auto n = static_cast<std::size_t>(std::max<long long>(
+      1, std::llround(static_cast<double>(s.interval_ns) * 1e-9 * config_.sensor_rate_hz)));
+  mag_survey_.add_interval(s.mag_ut, *prev_.encoder_rad, *s.encoder_rad, n);
+  mag_survey_s_ += t;
+  const MagnetometerAiding& ma = *config_.magnetometer;
+  if (mag_survey_s_ < ma.survey_s - 1e-9 || mag_survey_.revolutions() < 1.0) return;
+  mag_done_this_stop_ = true;
+  const MagneticSurveyResult res =
+      apply_magnetic_survey(filter_, mech_->state().q_nb.toRotationMatrix(), *s.encoder_rad,
+                            mag_survey_, ma, ns_to_s(s.time_ns));
+  ++counters_.magnetic_surveys;
+  if (!res.quality.passed()) ++counters_.magnetic_flagged;
+  if (res.attempted) {
+    if (res.applied) {
+      ++counters_.updates_accepted;
+      ++counters_.magnetic_applied;
+      feed_back();
+    } else {
+      ++counters_.updates_rejected;
+    }
+  }
+  mag_this_stop_ = res;
+  mag_taken_this_stop_ = true;
+  last_mag_ = res;
+}
+
 std::optional<OnlineSurvey> OnlineNavigator::close_stop() {
   in_stop_ = false;
+  reset_magnetometer_survey();
+  mag_done_this_stop_ = false;
+  const bool magnetic_taken = mag_taken_this_stop_;
+  mag_taken_this_stop_ = false;
   non_quiet_run_ = 0;
   ref_valid_ = false;  // the housing moves with the string from here on
   ref_pending_ = false;
@@ -244,6 +299,8 @@ std::optional<OnlineSurvey> OnlineNavigator::close_stop() {
   v.start_ns = stop_start_ns_;
   v.md_m = md_m_;
   v.rotated = rotated_this_stop_;
+  v.magnetic_taken = magnetic_taken;
+  if (magnetic_taken) v.magnetic = mag_this_stop_;
   surveys_.push_back(v);
   ++counters_.surveys;
   return v;
@@ -453,6 +510,7 @@ OnlineStep OnlineNavigator::push(const OnlineSample& s) {
     rotated_this_stop_ = true;
   }
   if (any) feed_back();
+  if (in_stop_) magnetometer_step(s, stopped && spinning, gap, encoder_rate);
   if (stopped) last_quiet_ = snapshot(s.time_ns);
 
   if (stopped && quiet == Quiet::kStatic && config_.request_rotation && !requested_this_stop_ &&

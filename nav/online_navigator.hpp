@@ -19,7 +19,11 @@
 //               are averaged (coarse alignment: levelling + magnetometer or given azimuth)
 //   zupt        in a stop, static: zero-velocity update
 //   rida        in a stop, spinning: zero-velocity + encoder-referenced spin-axis update
-//               (the housing reference is set when the stop is confirmed, or at alignment)
+//               (the housing reference is set when the stop is confirmed, or at alignment);
+//               with a magnetometer configured, once per stop after `survey_s` of steady
+//               spin: the magnetometer survey and heading update of the offline Navigator
+//               (nav/magnetic_heading_update.hpp), each interval's mean reading de-rotated
+//               with the encoder (RotationSurvey::add_interval)
 //   navigating  outside stops: prediction only
 //   outage      the sample that closes a gap in the sequence (time_ns - interval_ns later than
 //               the previous sample's time_ns): the gap is bridged by prediction only, with the
@@ -45,6 +49,7 @@
 #include "nav/error_state_filter.hpp"
 #include "nav/hole_direction.hpp"
 #include "nav/imu_measurement.hpp"
+#include "nav/magnetic_heading_update.hpp"
 #include "nav/mechanization.hpp"
 #include "nav/rida_table.hpp"
 #include "nav/rida_update.hpp"
@@ -88,6 +93,11 @@ struct OnlineNavigatorConfig {
   // false: the estimated force and the current attitude (the filter before issue 12).
   bool linearize_at_rest = true;
   bool first_estimate_attitude = true;
+  // Magnetometer heading during the R-IDA spin (unset: none). The increment's mag_ut is the
+  // mean of the sensor's point readings over the interval, so de-rotating it needs how many
+  // there were: the capsule's sensor rate (thesis §3.1: 150 Hz) times the interval.
+  std::optional<MagnetometerAiding> magnetometer;
+  double sensor_rate_hz = 150.0;
   FilterNoise noise;
   InitialSigma sigma0;
 };
@@ -118,6 +128,11 @@ struct OnlineSurvey {
   double inclination_sigma_rad = 0.0, azimuth_sigma_rad = 0.0;
   EulerAngles attitude;  // of body x at end_ns
   bool rotated = false;  // an R-IDA rotation was seen in this stop
+  // The stop's magnetometer survey, if one was taken (applied or flagged); the attitude and
+  // sigmas above are after its heading update. (A flag, not std::optional: GCC 12 warns of a
+  // maybe-uninitialized payload when an optional inside an optional is copied.)
+  bool magnetic_taken = false;
+  MagneticSurveyResult magnetic;
 };
 
 struct OnlineOutput {
@@ -148,6 +163,9 @@ struct OnlineCounters {
   std::size_t surveys = 0;
   std::size_t updates_accepted = 0;
   std::size_t updates_rejected = 0;
+  std::size_t magnetic_surveys = 0;  // taken
+  std::size_t magnetic_applied = 0;  // passed the field-quality check and the gate
+  std::size_t magnetic_flagged = 0;  // failed the field-quality check (MWD practice: not used)
 };
 
 struct OnlineStep {
@@ -175,6 +193,8 @@ class OnlineNavigator {
   const OnlineNavigatorConfig& config() const { return config_; }
   // Detected start of the current (or last) stop; 0 before the first.
   std::uint64_t stop_start_ns() const { return stop_start_ns_; }
+  // The last magnetometer survey taken (any stop).
+  const std::optional<MagneticSurveyResult>& last_magnetic_survey() const { return last_mag_; }
 
  private:
   enum class Quiet { kNo, kStatic, kSpin };
@@ -191,6 +211,10 @@ class OnlineNavigator {
   void align(std::uint64_t time_ns);
   void establish_reference(const std::optional<double>& encoder_rad);
   void feed_back();
+  // Adds this interval to the stop's rotation survey and takes the survey when it is due.
+  void magnetometer_step(const OnlineSample& s, bool spinning, bool gap,
+                         std::optional<double> encoder_rate);
+  void reset_magnetometer_survey();
   OnlineSurvey snapshot(std::uint64_t time_ns) const;
   std::optional<OnlineSurvey> close_stop();
 
@@ -233,6 +257,15 @@ class OnlineNavigator {
   double md_m_;
   std::vector<OnlineSurvey> surveys_;
   OnlineCounters counters_;
+
+  // Magnetometer survey of the current stop.
+  RotationSurvey mag_survey_;
+  double mag_survey_s_ = 0.0;
+  bool mag_done_this_stop_ = false;
+  std::optional<double> prev_spin_rate_;  // encoder rate of the previous interval, if spinning
+  bool mag_taken_this_stop_ = false;
+  MagneticSurveyResult mag_this_stop_;
+  std::optional<MagneticSurveyResult> last_mag_;
 };
 
 // 1-sigma of (roll, pitch, azimuth) and of (inclination, azimuth) of body z, from the attitude
