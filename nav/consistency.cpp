@@ -1,7 +1,9 @@
 #include "nav/consistency.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 
 namespace ridanet::nav {
@@ -53,6 +55,7 @@ void PerStateNees::add(const StateVector& e, const StateMatrix& p) {
   for (int i = 0; i < kStateCount; ++i) {
     if (p(i, i) > 0.0) {
       sum_[static_cast<std::size_t>(i)] += e(i) * e(i) / p(i, i);
+      values_[static_cast<std::size_t>(i)].push_back(e(i) * e(i) / p(i, i));
       ++used_[static_cast<std::size_t>(i)];
     }
   }
@@ -76,6 +79,16 @@ void PerStateNees::add(const StateVector& e, const StateMatrix& p) {
 
 double PerStateNees::mean(int i) const {
   return runs_ > 0 ? sum_[static_cast<std::size_t>(i)] / runs_ : 0.0;
+}
+
+double PerStateNees::median(int i) const {
+  std::vector<double> v = values_[static_cast<std::size_t>(i)];
+  if (v.empty()) return 0.0;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  if (v.size() % 2 == 1) return v[mid];
+  const double upper = v[mid];
+  return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
 }
 
 double PerStateNees::pooled_mean() const {

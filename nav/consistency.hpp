@@ -10,6 +10,7 @@
 
 #include <array>
 #include <string_view>
+#include <vector>
 
 #include "nav/state_index.hpp"
 
@@ -51,11 +52,17 @@ class PerStateNees {
     return runs_ > 0 && used_[static_cast<std::size_t>(index)] == runs_;
   }
   double mean(int index) const;  // 0 when no runs
+  // Median over the runs of e_i^2 / P_ii (0 when no runs). For a consistent state it is the
+  // chi-square(1) median, 0.4549 (= 0.67449^2, the normal upper quartile squared): a mean above its
+  // band with the median at 0.45 says a few runs are far out (heavy tails, e.g. beyond the
+  // small-angle model); a median scaled with the mean says the variance itself is too small.
+  double median(int index) const;
   // Pooled mean NEES over all states (sum of e^T P^-1 e over runs / runs), for comparison.
   double pooled_mean() const;
 
  private:
   std::array<double, kStateCount> sum_{};
+  std::array<std::vector<double>, kStateCount> values_{};
   std::array<int, kStateCount> used_{};
   double pooled_sum_ = 0.0;
   int runs_ = 0;

@@ -58,3 +58,26 @@ TEST(Consistency, PerStateNeesOfDrawsFromPIsInBandAndOffWhenPIsWrong) {
   EXPECT_NEAR(good.pooled_mean(), kStateCount - 1, 1.0);
   EXPECT_EQ(state_name(kAttitude + 2), "att_d");
 }
+
+// The per-state median tells heavy tails from a too-small variance. The chi-square(1) median is
+// the square of the normal distribution's upper quartile, 0.67449^2 = 0.4549 (P(|Z| < 0.67449)
+// = 0.5; 0.6745 in any normal table).
+TEST(Consistency, PerStateMedianSeparatesHeavyTailsFromATooSmallVariance) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n01;
+  StateMatrix p = StateMatrix::Identity() * 1e-4;
+  PerStateNees good, small, tails;
+  for (int r = 0; r < 2000; ++r) {
+    StateVector e;
+    for (int i = 0; i < kStateCount; ++i) e(i) = 1e-2 * n01(rng);
+    good.add(e, p);
+    small.add(e, p * 0.5);         // the variance is half the truth's: mean and median x2
+    if (r % 40 == 0) e(0) *= 5.0;  // 2.5 % of the runs 5 sigma out: the mean grows, not
+    tails.add(e, p);               // the median
+  }
+  // Sampling sigma of a median of 2000 chi-square(1) draws ~0.02.
+  EXPECT_NEAR(good.median(0), 0.4549, 0.07);
+  EXPECT_NEAR(small.median(0), 2.0 * 0.4549, 0.14);
+  EXPECT_GT(tails.mean(0), 1.4);
+  EXPECT_NEAR(tails.median(0), 0.4549, 0.07);
+}

@@ -124,13 +124,13 @@ nlohmann::json magnetometer_json(const nav::MonteCarloResult& r) {
             {"tilt_times_tan_dip", r.mag_tilt_share_deg}}}};
 }
 
-nlohmann::json per_state_json(const nav::MethodSummary& s) {
+nlohmann::json per_state_json(const nav::MethodSummary& s, bool median = false) {
   nlohmann::json j = nlohmann::json::object();
   for (int i = 0; i < nav::kStateCount; ++i) {
     // States the method never holds (zero variance: the encoder reference without R-IDA) are
     // left out rather than reported as a perfect 0.
     if (s.nees.used(i)) {
-      j[std::string(nav::state_name(i))] = s.nees.mean(i);
+      j[std::string(nav::state_name(i))] = median ? s.nees.median(i) : s.nees.mean(i);
     }
   }
   return j;
@@ -198,6 +198,8 @@ void run_monte_carlo(const NavArgs& a) {
       j[name + "_azimuth_nees"] = s.mean_nees_azimuth;
       j[name + "_pooled_nees"] = s.nees.pooled_mean();
       j[name + "_per_state_nees"] = per_state_json(s);
+      // chi-square(1) median 0.4549 when consistent (PerStateNees::median).
+      j[name + "_per_state_nees_median"] = per_state_json(s, true);
       j[name + "_azimuth_errors_deg"] = s.azimuth_error_deg;
     };
     method("rida", r.rida);
@@ -282,6 +284,16 @@ void run_increments(const NavArgs& a) {
     bad_input(std::string("--imu: ") + e.what());
   }
   nav::apply_sensor_preset(cfg, preset);
+  if (a.aiding == "rida+mag") {
+    try {
+      cfg.magnetometer = nav::site_magnetometer_aiding(
+          cfg, preset, nav::magnetic_reference_from_string(a.mag_reference));
+    } catch (const std::invalid_argument& e) {
+      bad_input(std::string("--mag-reference: ") + e.what());
+    }
+  } else if (a.aiding != "rida") {
+    bad_input("--aiding '" + a.aiding + "': with --format increments use rida or rida+mag");
+  }
   std::optional<nav::OnlineNavigator> navigator;
   try {
     navigator.emplace(cfg);
@@ -322,9 +334,10 @@ void run_increments(const NavArgs& a) {
   std::fprintf(stderr,
                "ridanet nav: %zu samples used, %zu refused, %zu gaps (%zu samples missing, %.3f s "
                "bridged), %zu stops, %zu rotations requested, %zu surveys, %zu updates (%zu gated "
-               "out)\n",
+               "out), %zu magnetometer surveys (%zu applied, %zu flagged)\n",
                c.samples, c.refused, c.gaps, c.missing_samples, c.gap_time_s, c.stops,
-               c.rotations_requested, c.surveys, c.updates_accepted, c.updates_rejected);
+               c.rotations_requested, c.surveys, c.updates_accepted, c.updates_rejected,
+               c.magnetic_surveys, c.magnetic_applied, c.magnetic_flagged);
   if (!navigator->aligned()) {
     std::fprintf(stderr,
                  "ridanet nav: error: no stop of %.1f s static was found to align on; lower "
@@ -355,7 +368,11 @@ void run_increments(const NavArgs& a) {
                      {"rotations_requested", c.rotations_requested},
                      {"surveys", c.surveys},
                      {"updates_accepted", c.updates_accepted},
-                     {"updates_rejected", c.updates_rejected}};
+                     {"updates_rejected", c.updates_rejected},
+                     {"magnetic_surveys", c.magnetic_surveys},
+                     {"magnetic_applied", c.magnetic_applied},
+                     {"magnetic_flagged", c.magnetic_flagged}};
+    j["aiding"] = a.aiding;
     j["rotation_requests"] = requests;
     nlohmann::json surveys = nlohmann::json::array();
     for (const nav::OnlineSurvey& v : navigator->surveys()) {
@@ -369,6 +386,19 @@ void run_increments(const NavArgs& a) {
            {"azimuth_deg", v.azimuth_rad * nav::kRadToDeg},
            {"azimuth_sigma_deg", v.azimuth_sigma_rad * nav::kRadToDeg},
            {"rotated", v.rotated}});
+      if (v.magnetic_taken) {
+        const nav::MagneticSurveyResult& m = v.magnetic;
+        surveys.back()["magnetometer"] = {
+            {"applied", m.applied},
+            {"quality_passed", m.quality.passed()},
+            {"total_error_ut", m.quality.total_error_ut},
+            {"total_tolerance_ut", m.quality.total_tolerance_ut},
+            {"dip_error_deg", m.quality.dip_error_rad * nav::kRadToDeg},
+            {"dip_tolerance_deg", m.quality.dip_tolerance_rad * nav::kRadToDeg},
+            {"heading_innovation_deg", m.heading.innovation_rad * nav::kRadToDeg},
+            {"heading_sigma_deg", m.heading.sigma_rad * nav::kRadToDeg},
+            {"revolutions", m.revolutions}};
+      }
     }
     j["stops"] = c.stops;
     j["surveys"] = surveys;
@@ -542,10 +572,10 @@ void add_nav_command(CLI::App& app) {
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
   cmd->add_option("--aiding", args->aiding,
                   "Monte Carlo: rida | zupt | rida+mag (which method the primary keys describe; "
-                  "rida+mag adds the magnetometer survey to R-IDA)")
+                  "rida+mag adds the magnetometer survey to R-IDA); increments: rida | rida+mag")
       ->capture_default_str();
   cmd->add_option("--mag-reference", args->mag_reference,
-                  "Monte Carlo rida+mag: reference field model wmm | ifr")
+                  "rida+mag (Monte Carlo, increments): reference field model wmm | ifr")
       ->capture_default_str();
   cmd->add_option("--stop-s", args->stop_s,
                   "Monte Carlo: duration of the stop after the 120 s alignment (R-IDA rotation "
