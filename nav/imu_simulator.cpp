@@ -115,13 +115,9 @@ ImuSimulationConfig thesis_experiment_config(const ImuPreset& preset, std::uint6
   c.profile = {ProfileSegment::hold(kThesisStaticDuration_s),
                ProfileSegment::run(kRidaRate_dps * kDeg, kThesisRotationDuration_s)};
 
-  const Eigen::Vector3d dipole =
-      dipole_field_ned_ut(c.table.latitude_rad, kThesisLabLongitude_deg * kDeg, kThesisLabHeight_m);
-  const double total = dipole.norm();
-  const double inclination = std::atan2(dipole.z(), std::hypot(dipole.x(), dipole.y()));
   MagnetometerConfig mag;
-  mag.field_ned_ut =
-      field_ned_from_declination_inclination(total, kThesisDeclination_deg * kDeg, inclination);
+  mag.field_ned_ut = site_field_ned_ut(c.table.latitude_rad, kThesisLabLongitude_deg * kDeg,
+                                       kThesisLabHeight_m, kThesisDeclination_deg * kDeg);
   mag.params.noise_ut = preset.mag_noise_ut;
   mag.params.lsb_ut = preset.mag_lsb_ut;
   c.magnetometer = mag;

@@ -147,12 +147,9 @@ bha::CapsuleEngineConfig engine_config(const Options& o, const relay::PacketForm
   }
   s.seed = o.seed;
   // The lab's field: IGRF-13 dipole intensity and dip, the thesis' declination (§3.1.4).
-  const Eigen::Vector3d dipole =
-      nav::dipole_field_ned_ut(s.latitude_rad, o.lon_deg * kDeg, o.height_m);
   nav::MagnetometerConfig mag;
-  mag.field_ned_ut = nav::field_ned_from_declination_inclination(
-      dipole.norm(), o.declination_deg * kDeg,
-      std::atan2(dipole.z(), std::hypot(dipole.x(), dipole.y())));
+  mag.field_ned_ut = nav::site_field_ned_ut(s.latitude_rad, o.lon_deg * kDeg, o.height_m,
+                                            o.declination_deg * kDeg);
   mag.params.noise_ut = s.preset.mag_noise_ut;
   mag.params.lsb_ut = s.preset.mag_lsb_ut;
   s.magnetometer = mag;

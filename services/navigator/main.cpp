@@ -51,6 +51,8 @@ struct Options {
   double hold_s = 3.0;  // how long a gap in the sequence is waited for before it is bridged
   double md_m = 0.0;
   bool no_rotation = false;
+  std::string aiding = "rida";        // rida | rida+mag
+  std::string mag_reference = "wmm";  // with rida+mag: wmm | ifr
 };
 
 nav::OnlineNavigatorConfig nav_config(const Options& o) {
@@ -64,7 +66,12 @@ nav::OnlineNavigatorConfig nav_config(const Options& o) {
   c.rida_request_after_static_s = o.rida_after_static_s;
   c.rida_rate_radps = o.rida_rate_dps * kDeg;
   c.rida_duration_s = o.rida_duration_s;
-  nav::apply_sensor_preset(c, nav::imu_preset_by_name(o.imu));
+  const nav::ImuPreset preset = nav::imu_preset_by_name(o.imu);
+  nav::apply_sensor_preset(c, preset);
+  if (o.aiding == "rida+mag") {
+    c.magnetometer = nav::site_magnetometer_aiding(
+        c, preset, nav::magnetic_reference_from_string(o.mag_reference));
+  }
   return c;
 }
 
@@ -249,6 +256,18 @@ int run(const Options& o, kit::ServiceRun& svc) {
                "navigator: survey {} at md {:.1f} m: inc {:.3f} ± {:.3f}°, azi {:.3f} ± {:.3f}°\n",
                st.station_index, st.md_m, st.inc_rad / kDeg, st.sigma_inc_rad / kDeg,
                st.azi_rad / kDeg, st.sigma_azi_rad / kDeg);
+    if (sv.magnetic_taken) {
+      const auto& m = sv.magnetic;
+      fmt::print(stderr,
+                 "navigator: survey {} magnetometer: |B| {:+.3f} uT (tol {:.3f}), dip {:+.3f}° "
+                 "(tol {:.3f}), heading innovation {:+.3f} ± {:.3f}°: {}\n",
+                 st.station_index, m.quality.total_error_ut, m.quality.total_tolerance_ut,
+                 m.quality.dip_error_rad / kDeg, m.quality.dip_tolerance_rad / kDeg,
+                 m.heading.innovation_rad / kDeg, m.heading.sigma_rad / kDeg,
+                 m.applied             ? "applied"
+                 : !m.quality.passed() ? "flagged by the field-quality check, not used"
+                                       : "gated out");
+    }
   };
   while (!svc.stopping()) {
     const int64_t mono = kit::monotonic_ns();
@@ -308,6 +327,10 @@ int run(const Options& o, kit::ServiceRun& svc) {
       {"rotations_requested", c.rotations_requested},
       {"commands_sent", commands},
       {"surveys", c.surveys},
+      {"aiding", o.aiding},
+      {"magnetic_surveys", c.magnetic_surveys},
+      {"magnetic_applied", c.magnetic_applied},
+      {"magnetic_flagged", c.magnetic_flagged},
       {"nav_state_published", nav_published},
       {"nav_state_age_ms", quantiles(age_ms)},
       {"cost_per_sample_us", quantiles(cost_us)},
@@ -322,10 +345,11 @@ int run(const Options& o, kit::ServiceRun& svc) {
       {"replay_command",
        fmt::format("ridanet nav {} --format increments --imu {} --alignment-s {} "
                    "--rida-request-after-s {} --rida-duration-s {} --rida-rate-dps {} --lat-deg {} "
-                   "--lon-deg {} --height-m {} --declination-deg {} --json",
+                   "--lon-deg {} --height-m {} --declination-deg {} --aiding {} "
+                   "--mag-reference {} --json",
                    (dir / "navigator-input.csv").string(), o.imu, o.alignment_s,
                    o.rida_after_static_s, o.rida_duration_s, o.rida_rate_dps, o.lat_deg, o.lon_deg,
-                   o.height_m, o.declination_deg)}};
+                   o.height_m, o.declination_deg, o.aiding, o.mag_reference)}};
   std::ofstream(dir / "navigator.json") << j.dump(2) << "\n";
   fmt::print(stderr, "navigator: {}\n", j.dump());
   return 0;
@@ -362,6 +386,14 @@ int main(int argc, char** argv) {
   app.add_option("--rida-rate-dps", o.rida_rate_dps, "R-IDA rotation rate (thesis: 281.25)")
       ->capture_default_str();
   app.add_flag("--no-rotation", o.no_rotation, "Never command a rotation (ZUPT only)");
+  app.add_option("--aiding", o.aiding,
+                 "rida | rida+mag (adds one magnetometer survey and heading update per rotation)")
+      ->check(CLI::IsMember({"rida", "rida+mag"}))
+      ->capture_default_str();
+  app.add_option("--mag-reference", o.mag_reference,
+                 "rida+mag: the reference field's uncertainty model, wmm | ifr")
+      ->check(CLI::IsMember({"wmm", "ifr"}))
+      ->capture_default_str();
   app.add_option("--nav-rate-hz", o.nav_rate_hz, "surface/nav_state rate (real time)")
       ->capture_default_str();
   app.add_option("--hold-s", o.hold_s,

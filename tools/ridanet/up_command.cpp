@@ -73,6 +73,8 @@ struct UpOptions {
   double rida_after_s = 40.0;
   double rida_duration_s = 60.0;
   bool no_rotation = false;
+  std::string nav_aiding = "rida";
+  std::string mag_reference = "wmm";
   std::string imu_record;         // the capsule replays a recorded file instead of its sensor model
   std::string motion = "static";  // the capsule's truth: static or drilling
   double rpm = 60.0;
@@ -265,6 +267,8 @@ void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& g
   lo.rida_after_s = o.rida_after_s;
   lo.rida_duration_s = o.rida_duration_s;
   lo.no_rotation = o.no_rotation;
+  lo.nav_aiding = o.nav_aiding;
+  lo.mag_reference = o.mag_reference;
   if (!o.imu_record.empty()) lo.imu_record = fs::absolute(o.imu_record).string();
   lo.motion = o.motion;
   lo.rpm = o.rpm;
@@ -587,6 +591,15 @@ void add_up_command(CLI::App& app) {
   cmd->add_option("--rida-duration-s", o.rida_duration_s, "Navigator: R-IDA rotation length")
       ->capture_default_str();
   cmd->add_flag("--no-rotation", o.no_rotation, "Navigator: never command a rotation (ZUPT only)");
+  cmd->add_option("--nav-aiding", o.nav_aiding,
+                  "Navigator: rida | rida+mag (one magnetometer survey and heading update per "
+                  "rotation)")
+      ->check(CLI::IsMember({"rida", "rida+mag"}))
+      ->capture_default_str();
+  cmd->add_option("--mag-reference", o.mag_reference,
+                  "Navigator rida+mag: reference field uncertainty model, wmm | ifr")
+      ->check(CLI::IsMember({"wmm", "ifr"}))
+      ->capture_default_str();
   cmd->add_option("--dds", o.dds, "cyclonedds, fastdds, or mixed (processes alternate)")
       ->capture_default_str();
   cmd->add_option("--air", o.air,

@@ -89,6 +89,8 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
        "--rida-after-s", fmt::format("{}", o.rida_after_s), "--rida-duration-s",
        fmt::format("{}", o.rida_duration_s)});
   if (o.no_rotation) navigator.argv.emplace_back("--no-rotation");
+  navigator.argv.insert(navigator.argv.end(),
+                        {"--aiding", o.nav_aiding, "--mag-reference", o.mag_reference});
   out.push_back(std::move(motor));
   out.push_back(std::move(capsule));
   out.push_back(std::move(navigator));

@@ -35,6 +35,8 @@ struct LaunchOptions {
   double rida_after_s = 40.0;
   double rida_duration_s = 60.0;
   bool no_rotation = false;
+  std::string nav_aiding = "rida";  // rida | rida+mag (the navigator's --aiding)
+  std::string mag_reference = "wmm";
   std::string key_file;
   std::string imu_record;  // the capsule replays this file instead of its sensor model
   // The capsule's truth motion: static (the motor only) or drilling (string rotation and
