@@ -40,7 +40,9 @@ struct Scenario {
   double drop_fraction = 0.0;  // of the delivered samples, at random
   std::uint64_t drop_seed = 99;
   int samples_per_output = 30;  // 5 Hz
-  OnlineNavigatorConfig nav;    // lat/height/decl/noise filled in by make_config()
+  // The field the capsule's magnetometer reads (unset: scenario_field()).
+  std::optional<Eigen::Vector3d> field_ned_ut;
+  OnlineNavigatorConfig nav;  // lat/height/decl/noise filled in by make_config()
 };
 
 struct ScenarioRun {
@@ -91,6 +93,7 @@ inline ScenarioRun run_scenario(const Scenario& sc) {
   cc.base_dcm_nb =
       dcm_nb_from_inclination_azimuth_toolface(sc.inclination_rad, sc.azimuth_rad, sc.toolface_rad);
   cc.magnetometer = scenario_field();
+  if (sc.field_ned_ut) cc.magnetometer->field_ned_ut = *sc.field_ned_ut;
   if (sc.sensor_errors) {
     cc.magnetometer->params.noise_ut = sc.preset.mag_noise_ut;
     cc.magnetometer->params.lsb_ut = sc.preset.mag_lsb_ut;

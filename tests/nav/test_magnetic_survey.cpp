@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -100,9 +101,9 @@ TEST(MagneticSurvey, RotationCancelsHardIronAndRecoversTheField) {
 
 // The field-quality check's |B| tolerance is 3 sigma of the expected error: the IFR1
 // reference's 78 nT and the ISCWSA magnetometer bias (70 nT) and scale (0.0016 |B|). At the
-// thesis lab's field (IGRF-13 dipole intensity, 57 uT) that is 0.42 uT and a 1 % error (0.57 uT)
-// is rejected; at the WMM test point's weak 35.8 uT field it is 0.36 uT, 1.0 % of |B|, so there a
-// 1 % error is at the tolerance and the check cannot be relied on to catch it.
+// thesis lab's field (IGRF-13 dipole intensity, 53.0 uT) that is 0.41 uT and a 1 % error
+// (0.53 uT) is rejected; at the WMM test point's weak 35.8 uT field it is 0.36 uT, 1.0 % of |B|, so
+// there a 1 % error is at the tolerance and the check cannot be relied on to catch it.
 TEST(MagneticSurvey, QualityCheckRejectsAOnePercentWrongTotalField) {
   MagnetometerParams p;
   p.hard_iron_ut = Eigen::Vector3d(4.0, -3.0, 0.05);
@@ -130,6 +131,8 @@ TEST(MagneticSurvey, QualityCheckRejectsAOnePercentWrongTotalField) {
   const SurveyQuality bad =
       check_survey_quality(r.survey.mean_housing_field_ut(), r.c_nh, reference(1.01), sensor,
                            r.survey.samples(), tilt, 3.0);
+  std::printf("lab |B| %.3f uT: 1 %% error %+.3f uT against a tolerance of %.3f uT\n", f.total_ut,
+              bad.total_error_ut, bad.total_tolerance_ut);
   EXPECT_FALSE(bad.total_ok) << bad.total_error_ut << " vs " << bad.total_tolerance_ut;
   EXPECT_FALSE(bad.passed());
   EXPECT_NEAR(bad.total_error_ut, -0.01 * f.total_ut, 0.06);

@@ -5,13 +5,17 @@
 // must round-trip every double bit for bit.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
+#include "nav/imu_simulator.hpp"
 #include "nav/increment_csv.hpp"
+#include "nav/magnetometer_model.hpp"
 #include "nav/monte_carlo.hpp"
 #include "nav/online_navigator.hpp"
 #include "tests/nav/downhole_scenario.hpp"
@@ -100,6 +104,57 @@ TEST(NavIncrements, CsvRoundTripsAndTheCliMatchesTheOnlineNavigator) {
   EXPECT_EQ(csv.out.rfind("time_s,mode,roll_deg,pitch_deg,azimuth_deg,", 0), 0u);
   EXPECT_NE(csv.out.find(",rida,"), std::string::npos);
   EXPECT_NE(csv.out.find(",zupt,"), std::string::npos);
+}
+
+// --aiding rida+mag: the navigator process' magnetometer configuration (site_magnetometer_aiding:
+// the lab's field as reference, WMM uncertainty) over a stop whose capsule reads that field.
+// The survey is taken during the rotation, passes the field-quality check, and the hole azimuth
+// it leaves is within 3 sigma of the scenario's 70 deg, with a sigma below the gyro-only one.
+TEST(NavIncrements, MagnetometerAidingTakesOneSurveyAndPullsTheAzimuthToTheTruth) {
+  test::Scenario sc;
+  sc.preset = adis16488a_preset();
+  sc.nav.alignment_s = 30.0;
+  sc.nav.rida_request_after_static_s = 40.0;
+  sc.nav.rida_duration_s = 60.0;
+  sc.field_ned_ut =
+      site_field_ned_ut(kThesisLabLatitude_deg * kDegToRad, kThesisLabLongitude_deg * kDegToRad,
+                        kThesisLabHeight_m, kThesisDeclination_deg * kDegToRad);
+  sc.lat_rad = kThesisLabLatitude_deg * kDegToRad;
+  sc.height_m = kThesisLabHeight_m;
+  const test::ScenarioRun run = test::run_scenario(sc);
+  ASSERT_EQ(run.requests.size(), 1u);
+  const std::string path = ::testing::TempDir() + "delivered_increments_mag.csv";
+  {
+    std::ofstream f(path);
+    write_increment_csv_header(f);
+    for (std::size_t i = 0; i < run.delivered.size(); ++i) {
+      write_increment_csv_row(f, i + 1, run.delivered[i]);
+    }
+  }
+  const std::string flags =
+      " --format increments --json --quiet --imu adis16488a --alignment-s 30 "
+      "--rida-request-after-s 40 --rida-duration-s 60";
+  const test_support::CliRun plain = test_support::run_ridanet("nav " + path + flags);
+  const test_support::CliRun mag =
+      test_support::run_ridanet("nav " + path + flags + " --aiding rida+mag --mag-reference wmm");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  ASSERT_EQ(mag.exit_code, 0) << mag.err;
+  const nlohmann::json jp = nlohmann::json::parse(plain.out);
+  const nlohmann::json jm = nlohmann::json::parse(mag.out);
+  EXPECT_EQ(jp["counters"]["magnetic_surveys"].get<std::size_t>(), 0u);
+  EXPECT_EQ(jm["counters"]["magnetic_surveys"].get<std::size_t>(), 1u);
+  EXPECT_EQ(jm["counters"]["magnetic_applied"].get<std::size_t>(), 1u);
+  ASSERT_EQ(jm["surveys"].size(), 1u);
+  const nlohmann::json& v = jm["surveys"][0];
+  ASSERT_TRUE(v.contains("magnetometer"));
+  EXPECT_TRUE(v["magnetometer"]["quality_passed"].get<bool>());
+  EXPECT_GE(v["magnetometer"]["revolutions"].get<double>(), 20.0);
+  const double az = v["azimuth_deg"].get<double>(), sig = v["azimuth_sigma_deg"].get<double>();
+  const double sig_plain = jp["surveys"][0]["azimuth_sigma_deg"].get<double>();
+  std::printf("hole azimuth: rida %.3f +- %.3f deg, rida+mag %.3f +- %.3f deg (truth 70)\n",
+              jp["surveys"][0]["azimuth_deg"].get<double>(), sig_plain, az, sig);
+  EXPECT_LT(std::abs(az - 70.0), 3.0 * sig);
+  EXPECT_LT(sig, 0.5 * sig_plain);
 }
 
 TEST(NavIncrements, BadRowNamesTheLineAndExitsTwo) {
