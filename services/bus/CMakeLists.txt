@@ -18,6 +18,7 @@ target_link_libraries(ridanet_bus_fast PRIVATE ridanet_types ridanet_idl_fast fm
                       ridanet_warnings)
 
 add_library(ridanet_bus STATIC participant.cpp network_profile.cpp bind_report.cpp serialized.cpp
+            security_files.cpp security_material.cpp
             $<TARGET_OBJECTS:ridanet_bus_cyclone> $<TARGET_OBJECTS:ridanet_bus_fast>)
 target_include_directories(ridanet_bus PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ridanet_bus PUBLIC ridanet_types Threads::Threads

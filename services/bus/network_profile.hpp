@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "services/bus/security_files.hpp"
+
 namespace ridanet::bus {
 
 struct NetworkProfile {
@@ -26,6 +28,9 @@ struct NetworkProfile {
   int32_t participant_gain = 2;
   // Participant lease: how long a killed process stays "alive" to the others.
   double participant_lease_s = 10.0;
+  // DDS Security (Fast DDS only; off by default). Not read from the profile file: the launcher
+  // generates it per run (tools/ridanet/security_material.hpp).
+  SecurityFiles security;
 
   // The default: loopback only, sized for >= 500 participants.
   static NetworkProfile loopback();

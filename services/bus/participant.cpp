@@ -17,6 +17,12 @@ std::unique_ptr<Participant> Participant::create(Vendor vendor, int32_t domain_i
     throw std::runtime_error(fmt::format(
         "bus: domain id {} is outside 0..{} for network profile '{}' (port mapping PB {} DG {})",
         domain_id, profile.max_domain_id(), profile.name, profile.port_base, profile.domain_gain));
+  if (profile.security.enabled()) {
+    if (auto why = security_unsupported_reason(vendor == Vendor::cyclonedds); !why.empty())
+      throw std::runtime_error(fmt::format("bus: secured participant refused: {}", why));
+    if (auto err = profile.security.validate(); !err.empty())
+      throw std::runtime_error(fmt::format("bus: network profile '{}': {}", profile.name, err));
+  }
   auto impl = vendor == Vendor::cyclonedds ? cyclone::create_participant(domain_id, profile)
                                            : fast::create_participant(domain_id, profile);
   return std::unique_ptr<Participant>(new Participant(std::move(impl)));

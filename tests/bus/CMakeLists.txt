@@ -11,7 +11,7 @@ set_target_properties(bus_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINAR
 ridanet_add_test(bus_test_network_profile SOURCES test_network_profile.cpp
                  LIBS ridanet_bus fmt::fmt LABELS bus)
 
-foreach(stem test_round_trip test_cross_vendor test_qos_events)
+foreach(stem test_round_trip test_cross_vendor test_qos_events test_security)
   add_executable(bus_${stem} ${stem}.cpp)
   target_include_directories(bus_${stem} PRIVATE ${CMAKE_SOURCE_DIR})
   target_compile_definitions(bus_${stem} PRIVATE RIDANET_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

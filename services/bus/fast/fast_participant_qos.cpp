@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <memory>
 
+#include "services/bus/fast/fast_security.hpp"
+
 namespace ridanet::bus::fast {
 namespace {
 
@@ -95,6 +97,7 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(int32_t domain_id,
   wire.default_unicast_locator_list.clear();
   wire.default_unicast_locator_list.push_back(udpv4(profile.interface_address));
   wire.default_multicast_locator_list.clear();
+  apply_security(q, profile.security);
   return q;
 }
 
