@@ -10,6 +10,7 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
   app.add_option("--run-id", o.run_id, "Run id to obey in sim/run_control")->capture_default_str();
   app.add_option("--autostart-after-s", o.autostart_after_s,
                  "Start without a launcher after this many seconds");
+  add_network_options(app, o.network);
   app.add_option("--time-scale", o.time_scale, "With --autostart-after-s: model s per real s")
       ->capture_default_str();
   app.add_option("--duration", o.duration_s,
@@ -23,7 +24,7 @@ void ServiceRun::start(const ServiceOptions& o) {
   opt_ = o;
   const auto vendor = bus::parse_vendor(o.dds);
   if (!vendor) throw std::invalid_argument("--dds '" + o.dds + "': use cyclonedds or fastdds");
-  participant_ = bus::Participant::create(*vendor, o.domain);
+  participant_ = bus::Participant::create(*vendor, o.domain, load_network_profile(o.network));
   follower_ = std::make_unique<RunFollower>(*participant_, o.run_id, [this] { wake(); });
   signals_.on_stop([this](int) { request_stop(); });
 }

@@ -13,6 +13,7 @@
 
 #include "services/bus/participant.hpp"
 #include "services/kit/model_clock.hpp"
+#include "services/kit/network_options.hpp"
 #include "services/kit/run_follower.hpp"
 #include "services/kit/stop_signals.hpp"
 
@@ -25,6 +26,7 @@ struct ServiceOptions {
   double autostart_after_s = -1.0;  // >= 0: start without a launcher
   double time_scale = 1.0;          // with autostart
   double duration_s = 0.0;          // with autostart; 0 = until stopped
+  NetworkOptions network;
 };
 
 void add_service_options(CLI::App& app, ServiceOptions& o);

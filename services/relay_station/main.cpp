@@ -8,6 +8,7 @@
 
 #include "relay/scenario.hpp"
 #include "relay/station_config.hpp"
+#include "services/kit/network_options.hpp"
 #include "services/kit/stop_signals.hpp"
 #include "services/relay_station/station_host.hpp"
 
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
   app.add_option("--role", role_check, "bha|relay|surface: checked against the station index");
   app.add_option("--dds", vendor_name, "cyclonedds|fastdds")->capture_default_str();
   app.add_option("--domain", opt.domain, "DDS domain id")->capture_default_str();
+  kit::NetworkOptions network;
+  kit::add_network_options(app, network);
   std::string participant = "station";
   app.add_option("--participant", participant,
                  "station: one DDS participant per station; process: one for all the stations "
@@ -106,6 +109,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     opt.vendor = *vendor;
+    opt.profile = kit::load_network_profile(network);
     opt.shared_participant = participant == "process";
     opt.pace = pace == "max" ? station::Pace::max : station::Pace::real;
     opt.async_hold_s = async_hold_ms * 1e-3;

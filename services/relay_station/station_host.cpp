@@ -168,7 +168,7 @@ struct StationHost::Impl {
       auto h = std::make_unique<Hosted>();
       h->cfg = std::move(cfg);
       if (!opt.shared_participant || !shared)
-        h->participant = bus::Participant::create(opt.vendor, opt.domain);
+        h->participant = bus::Participant::create(opt.vendor, opt.domain, opt.profile);
       else
         h->participant = shared;
       if (opt.shared_participant) shared = h->participant;

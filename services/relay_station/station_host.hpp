@@ -16,6 +16,7 @@
 #include "relay/scenario.hpp"
 #include "relay/station_config.hpp"
 #include "relay/synthetic_source.hpp"
+#include "services/bus/network_profile.hpp"
 #include "services/bus/vendor.hpp"
 #include "services/relay_station/bha_bridge.hpp"
 #include "services/relay_station/surface_bridge.hpp"
@@ -37,6 +38,8 @@ enum class Source {
 struct HostOptions {
   bus::Vendor vendor = bus::Vendor::cyclonedds;
   int32_t domain = 0;
+  // Where its DDS traffic goes (loopback unless a network profile says otherwise).
+  bus::NetworkProfile profile = bus::NetworkProfile::loopback();
   // Every hosted station's endpoints on one participant of the process instead of one
   // participant per station. Each station keeps its own writers and readers, partitions and
   // writer liveliness (manual by topic: per writer), so neighbours are named and a station

@@ -17,6 +17,22 @@ foreach(name drill_string goodput_against_hops whole_system)
                        PROPERTIES LABELS "services;dds" TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
 
+# A string across three "hosts" (network namespaces on a bridge) inside the test's own sandbox
+# (tests/support/hosts_sandbox.sh 3): each gtest case gets a fresh one.
+set(t services_test_hosts_string)
+add_executable(${t} test_hosts_string.cpp)
+target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(${t} PRIVATE RIDANET_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                        RIDANET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(${t} PRIVATE ridanet_bus ridanet_kit nlohmann_json::nlohmann_json GTest::gtest
+                                   GTest::gtest_main ridanet_warnings)
+set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests
+                                      CROSSCOMPILING_EMULATOR
+                                      "${CMAKE_SOURCE_DIR}/tests/support/hosts_sandbox.sh;3")
+add_dependencies(${t} ridanet ridanet-relay wire_tap)
+gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS "services;dds;hosts" TIMEOUT 150 RUN_SERIAL TRUE)
+
 # The radio's control packets: DDS-free, but compiled into the relay host.
 add_executable(services_test_control_packets test_control_packets.cpp)
 target_include_directories(services_test_control_packets PRIVATE ${CMAKE_SOURCE_DIR})

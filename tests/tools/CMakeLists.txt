@@ -2,7 +2,7 @@
 file(GLOB TEST_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # Tests of the CLI's pure parts compile the part itself instead (rules below).
 list(FILTER TEST_SRCS EXCLUDE REGEX
-            "/test_(measure_view|sweep_plot|verify_command|nav_increments|monitor_state|monitor_server)\\.cpp$")
+            "/test_(measure_view|sweep_plot|verify_command|nav_increments|monitor_state|monitor_server|hosts_file)\\.cpp$")
 if(NOT RIDANET_WITH_BUS)  # `ridanet up` is built with the bus only
   list(FILTER TEST_SRCS EXCLUDE REGEX "/test_up_virtual\\.cpp$")
 endif()
@@ -35,6 +35,13 @@ ridanet_add_test(tools_test_nav_increments
 add_dependencies(tools_test_nav_increments ridanet)
 
 if(RIDANET_WITH_BUS)
+  # The hosts file, station placement and the clock verdict (no DDS traffic).
+  ridanet_add_test(tools_test_hosts_file
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_hosts_file.cpp
+            ${CMAKE_SOURCE_DIR}/tools/ridanet/hosts_file.cpp
+            ${CMAKE_SOURCE_DIR}/tools/ridanet/clock_offsets.cpp
+    LIBS ridanet_bus ridanet_kit tomlplusplus::tomlplusplus fmt::fmt LABELS tools)
+
   # ridanet monitor's state (alerts, liveliness, JSON) and web server, without DDS.
   ridanet_add_test(tools_test_monitor
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_monitor_state.cpp

@@ -14,6 +14,8 @@ struct ChildSpec {
   std::string name;               // e.g. "relay-3"
   std::vector<std::string> argv;  // argv[0] is a path
   std::string log_path;           // stdout+stderr go here
+  std::string host;               // --hosts: the host it runs on (empty: here)
+  bool external = false;          // started by something else on its host, not by us
 };
 
 struct ChildState {

@@ -5,14 +5,21 @@
 // collect (every station's frozen report, the services' own files) and summarise. Every child
 // is stopped on Ctrl-C, on --duration, and dies with the launcher if the launcher is killed
 // (PR_SET_PDEATHSIG).
+#include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <cmath>
 #include <condition_variable>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -23,10 +30,13 @@
 #include "relay/chain_budget.hpp"
 #include "relay/scenario_writer.hpp"
 #include "services/bus/participant.hpp"
+#include "services/bus/security_material.hpp"
 #include "services/kit/endpoints.hpp"
 #include "services/kit/model_clock.hpp"
 #include "services/kit/stop_signals.hpp"
+#include "tools/ridanet/clock_offsets.hpp"
 #include "tools/ridanet/commands.hpp"
+#include "tools/ridanet/hosts_file.hpp"
 #include "tools/ridanet/measure_view.hpp"
 #include "tools/ridanet/monitor_service.hpp"
 #include "tools/ridanet/monitor_terminal.hpp"
@@ -82,6 +92,8 @@ struct UpOptions {
   std::string monitor;       // --monitor ADDR:PORT: serve ridanet monitor's page during the run
   std::string monitor_plan;  // --monitor-plan FILE.csv: the planned well path for its page
   std::string record;        // --record FILE.mcap: record every topic during the run
+  std::string hosts;         // --hosts FILE.toml: a string across hosts (hosts_file.hpp)
+  bool secure = false;       // --secure: DDS Security, Fast DDS only
 };
 
 std::string self_dir() {
@@ -169,6 +181,38 @@ void run_up_virtual(const UpOptions& o, const relay::Scenario& s, const relay::C
   if (!check_accounting(r.streams).ok()) throw Exit{1};
 }
 
+// `ip`, for starting a host's processes in its network namespace (execv wants a path).
+std::string find_ip() {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path != nullptr ? path : "";
+  dirs += ":/usr/sbin:/sbin:/usr/bin:/bin";
+  std::size_t from = 0;
+  while (from <= dirs.size()) {
+    const auto to = std::min(dirs.find(':', from), dirs.size());
+    const auto cand = dirs.substr(from, to - from) + "/ip";
+    if (to > from && access(cand.c_str(), X_OK) == 0) return cand;
+    from = to + 1;
+  }
+  fmt::print(stderr, "ridanet up: --hosts with start = \"netns\" needs iproute2's `ip`\n");
+  throw Exit{2};
+}
+
+// The launcher's participant lives on its host: in that host's namespace when the hosts file
+// starts the host's processes in one (iproute2 names them under /run/netns). Called before any
+// thread exists, so every thread the launcher starts inherits it.
+void enter_netns(const std::string& name) {
+  const std::string path = "/run/netns/" + name;
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || setns(fd, CLONE_NEWNET) != 0) {
+    fmt::print(stderr,
+               "ridanet up: cannot enter network namespace '{}' ({}): {}; create it (`ip netns "
+               "add`) or run the launcher there with `ip netns exec`\n",
+               name, path, std::strerror(errno));
+    throw Exit{2};
+  }
+  close(fd);
+}
+
 // Phase 1: the scenario, the link budget's verdict, the run folder.
 struct Plan {
   relay::Scenario scenario;
@@ -176,6 +220,7 @@ struct Plan {
   fs::path dir;
   std::string scenario_file;
   double duration_s = 0.0;
+  std::optional<HostsFile> hosts;
 };
 
 Plan plan_run(UpOptions& o) {
@@ -190,6 +235,25 @@ Plan plan_run(UpOptions& o) {
   if (o.dds != "mixed" && !bus::parse_vendor(o.dds)) {
     fmt::print(stderr, "ridanet up: --dds '{}': use cyclonedds, fastdds or mixed\n", o.dds);
     throw Exit{2};
+  }
+  if (o.secure && o.dds != "fastdds") {
+    fmt::print(stderr, "ridanet up: --secure with --dds {}: refused. {}\n", o.dds,
+               bus::security_unsupported_reason(true));
+    throw Exit{2};
+  }
+  if (o.secure && o.air == "virtual") {
+    fmt::print(stderr, "ridanet up: --secure needs --air dds (the virtual air has no bus)\n");
+    throw Exit{2};
+  }
+  if (!o.hosts.empty()) {
+    try {
+      pl.hosts = load_hosts_file(o.hosts);
+      place_stations(*pl.hosts, pl.scenario.stations);
+      for (const auto& h : pl.hosts->hosts) bus::NetworkProfile::from_file(h.profile);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "ridanet up: --hosts: {}\n", e.what());
+      throw Exit{2};
+    }
   }
   if (std::string error; !o.monitor.empty() && !parse_listen_address(o.monitor, error)) {
     fmt::print(stderr, "ridanet up: --monitor {}\n", error);
@@ -238,9 +302,8 @@ Plan plan_run(UpOptions& o) {
   return pl;
 }
 
-// Phase 2: every process of the string, and who is who (processes.json) for an operator or a
-// test that wants to kill or restart one.
-void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& group) {
+// Phase 2a: what every process of the string gets (and the run's motor key).
+LaunchOptions launch_options(const UpOptions& o, const Plan& pl, uint32_t run_id) {
   LaunchOptions lo;
   lo.bin_dir = self_dir();
   lo.run_dir = pl.dir.string();
@@ -276,11 +339,54 @@ void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& g
     lo.key_file = (pl.dir / "motor.key").string();
     bha::write_command_key_file(lo.key_file, bha::generate_command_key());
   }
-  for (const auto& c : launch_plan(lo, pl.scenario)) group.start(c);
+  if (pl.hosts) {
+    lo.hosts = pl.hosts;
+    for (const auto& h : pl.hosts->hosts)
+      if (h.start == HostStart::netns) lo.ip_path = find_ip();
+  }
+  if (o.secure) lo.security_dir = (pl.dir / "security").string();
+  return lo;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Phase 2b: every process of the string, and who is who (processes.json) for an operator or a
+// test that wants to kill or restart one. A host the launcher does not start processes on
+// (start = "external") gets its command lines in host-NAME.sh instead.
+void launch(const Plan& pl, const std::vector<ChildSpec>& plan, uint32_t run_id,
+            ProcessGroup& group) {
   nlohmann::json procs = nlohmann::json::array();
-  for (const auto& c : group.children())
-    procs.push_back(
-        {{"name", c.spec.name}, {"pid", c.pid}, {"argv", c.spec.argv}, {"log", c.spec.log_path}});
+  std::map<std::string, std::string> scripts;
+  for (const auto& c : plan) {
+    if (!c.external) {
+      group.start(c);
+      const auto& s = group.children().back();
+      procs.push_back({{"name", c.name},
+                       {"pid", s.pid},
+                       {"host", c.host},
+                       {"argv", c.argv},
+                       {"log", c.log_path}});
+      continue;
+    }
+    std::string line;
+    for (const auto& a : c.argv) line += (line.empty() ? "" : " ") + shell_quote(a);
+    scripts[c.host] += line + " > " + shell_quote(c.log_path) + " 2>&1 &\n";
+    procs.push_back({{"name", c.name}, {"host", c.host}, {"argv", c.argv}, {"external", true}});
+  }
+  for (const auto& [host, lines] : scripts) {
+    const auto path = pl.dir / ("host-" + host + ".sh");
+    std::ofstream(path) << "#!/bin/sh\n# ridanet up --hosts: the processes of host '" << host
+                        << "' for run " << run_id
+                        << ". Start them on that host (the scenario, profile and security files "
+                           "at these paths there), by any launcher.\n"
+                        << lines << "wait\n";
+    fs::permissions(path, fs::perms::owner_all, fs::perm_options::replace);
+    fmt::print(stderr, "ridanet up: host '{}' is external: start {} there\n", host, path.string());
+  }
   std::ofstream(pl.dir / "processes.json")
       << nlohmann::json{{"run_id", run_id}, {"launcher_pid", getpid()}, {"processes", procs}}.dump(
              2)
@@ -361,19 +467,47 @@ void run_up(UpOptions& o) {
   }
   const bool capsule = o.source == "capsule";
   // Signals go to our own thread; children unblock them before exec.
+  const auto run_id = static_cast<uint32_t>(getpid());
+  auto launcher_profile = bus::NetworkProfile::loopback();
+  if (pl.hosts) {
+    const auto& lh = pl.hosts->launcher_host();
+    if (lh.start == HostStart::netns) enter_netns(lh.netns);
+    launcher_profile = bus::NetworkProfile::from_file(lh.profile);
+  }
+  const auto lo = launch_options(o, pl, run_id);
+  const auto plan = launch_plan(lo, pl.scenario);
+  if (o.secure) {
+    // Fresh material for this run only: one identity per process, the launcher's, and an
+    // observer that may subscribe but not publish (for tools attaching to the run).
+    bus::SecurityMaterialOptions sm;
+    sm.dir = lo.security_dir;
+    sm.domain_min = sm.domain_max = o.domain;
+    const auto all = bus::ridanet_topic_patterns();
+    for (const auto& c : plan) sm.grants.push_back({c.name, all, all});
+    sm.grants.push_back({"launcher", all, all});
+    sm.grants.push_back({"observer", {}, all});
+    try {
+      bus::generate_security_material(sm);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "ridanet up: --secure: {}\n", e.what());
+      throw Exit{1};
+    }
+    launcher_profile.security = bus::SecurityFiles::from_dir(lo.security_dir, "launcher");
+  }
   kit::StopSignals signals;
   std::atomic<bool> interrupted{false};
   const auto launcher_vendor =
       o.dds == "mixed" ? bus::Vendor::cyclonedds : *bus::parse_vendor(o.dds);
-  auto participant = bus::Participant::create(launcher_vendor, o.domain);
+  auto participant = bus::Participant::create(launcher_vendor, o.domain, launcher_profile);
   RunWatch watch(*participant);
+  std::optional<ClockOffsetProbe> clocks;
+  if (pl.hosts) clocks.emplace(*participant);
   // ridanet monitor on the launcher's participant: the live view's nav and alert lines, and the
   // web page on --monitor ADDR:PORT, for as long as the run lasts.
   auto web = start_surface_monitor(*participant, o.monitor, monitor_config_for(pl.scenario),
                                    "ridanet up", web_options);
   auto recording = start_recorder(*participant, o.record, "ridanet up");
   auto control = kit::open_writer(*participant, topics::run_control);
-  const auto run_id = static_cast<uint32_t>(getpid());
   RunControl rc;
   rc.run_id = run_id;
   rc.state = RunState::RUN_WAITING;
@@ -386,17 +520,46 @@ void run_up(UpOptions& o) {
   });
 
   ProcessGroup group;
-  launch(o, pl, run_id, group);
+  launch(pl, plan, run_id, group);
   if (!o.quiet)
     fmt::print(stderr, "ridanet up: {} stations in {} processes ({}, source {}), run folder {}\n",
                n, group.children().size(), o.dds, o.source, pl.dir.string());
   const double startup_s = wait_matched(o, n, watch, group, interrupted);
+  nlohmann::json hosts_json = nlohmann::json::array();
+  if (pl.hosts) {
+    // The clock assumption, checked before the epoch is chosen (clock_offsets.hpp).
+    std::vector<std::string> names;
+    std::vector<std::pair<int, int>> blocks;
+    for (std::size_t i = 0; i < pl.hosts->hosts.size(); ++i)
+      names.push_back(pl.hosts->hosts[i].name);
+    for (const auto& b : place_stations(*pl.hosts, static_cast<int>(n)))
+      blocks.emplace_back(b.first, b.last);
+    const auto verdict = judge_clocks(clocks->stations(), names, blocks);
+    for (std::size_t i = 0; i < verdict.hosts.size(); ++i) {
+      const auto& h = verdict.hosts[i];
+      hosts_json.push_back({{"host", h.host},
+                            {"first_station", blocks[i].first},
+                            {"last_station", blocks[i].second},
+                            {"clock_ahead_s", h.ahead_s},
+                            {"clock_reports", h.reports}});
+      if (!o.quiet)
+        fmt::print(
+            stderr,
+            "  host {}: stations {}-{}, clock {:+.4f} s against the launcher's ({} reports)\n",
+            h.host, blocks[i].first, blocks[i].second, h.ahead_s, h.reports);
+    }
+    for (const auto& w : verdict.warnings) fmt::print(stderr, "ridanet up: warning: {}\n", w);
+    if (!verdict.refusal.empty()) {
+      fmt::print(stderr, "ridanet up: refusing to start: {}\n", verdict.refusal);
+      throw Exit{1};
+    }
+  }
   if (!o.quiet)
     fmt::print(stderr, "ridanet up: all matched after {:.2f} s; running {:.0f} s (model)\n",
                startup_s, pl.duration_s);
 
   // Phase 4: start. Everyone shares this epoch on CLOCK_MONOTONIC.
-  const int64_t epoch = monotonic_ns() + 300'000'000;
+  const int64_t epoch = monotonic_ns() + static_cast<int64_t>(kStartLead_s * 1e9);
   rc.state = RunState::RUN_RUNNING;
   rc.start_time_ns = static_cast<uint64_t>(epoch);
   control.write(rc);
@@ -516,6 +679,8 @@ void run_up(UpOptions& o) {
               {"fixed_routes", o.fixed_routes},
               {"duration_s", static_cast<double>(stop_model) * 1e-9},
               {"startup_to_all_matched_s", startup_s},
+              {"hosts", hosts_json},
+              {"secure", o.secure},
               {"interrupted", interrupted.load()},
               {"final_stream_report", final_ok}};
   j["link_budget"] = link_budget_json(pl.budget);
@@ -629,6 +794,13 @@ void add_up_command(CLI::App& app) {
   cmd->add_option(
       "--monitor-plan", o.monitor_plan,
       "Planned well path CSV (md_m, inc_deg, azi_deg) for the monitor's trajectory view");
+  cmd->add_option("--hosts", o.hosts,
+                  "A string across hosts (deploy/hosts/*.toml): which stations run where, each "
+                  "host's network profile; the launcher starts them there (docs/hosts.md)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--secure", o.secure,
+                "DDS Security (PKI-DH, AES-GCM-GMAC, topic access control) with material made "
+                "for this run under RUN_DIR/security; Fast DDS only");
   cmd->add_option("--record", o.record,
                   "Record every topic of the run into this MCAP file (see ridanet record)");
   cmd->callback([] { run_up(o); });

@@ -4,10 +4,12 @@
 // so the launch plan is testable and written to processes.json as it is.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "relay/scenario.hpp"
+#include "tools/ridanet/hosts_file.hpp"
 #include "tools/ridanet/process_group.hpp"
 
 namespace ridanet::cli {
@@ -44,11 +46,18 @@ struct LaunchOptions {
   std::string vibration = "mild";
   double drill_start_s = 0.0;
   double drill_stop_s = 0.0;  // 0: the capsule's default
+  // --hosts: where each process runs and the network profile it uses (empty: all here, on
+  // loopback). `ip_path` is the `ip` binary that starts processes in a host's namespace.
+  std::optional<HostsFile> hosts;
+  std::string ip_path = "ip";
+  // --secure: the run's DDS Security folder; every process gets the identity of its name.
+  std::string security_dir;
 };
 
 // The vendor of the process with this index: alternating for mixed.
 std::string vendor_of(const std::string& dds, std::size_t process_index);
-// Relays first (station order), then motor, capsule, navigator.
+// Relays first (station order, host by host), then motor, capsule (on station 0's host) and
+// navigator (on the surface's host).
 std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario& s);
 
 }  // namespace ridanet::cli

@@ -1,0 +1,263 @@
+// A drill string across three "hosts" (deploy/hosts/three-hosts.toml): network namespaces on a
+// bridge inside the test's own sandbox (tests/support/hosts_sandbox.sh 3), each host its own
+// address and network profile. `ridanet up --hosts` places two stations per host and starts
+// them there. Checked on cyclonedds, fastdds and mixed: the string delivers with exact
+// accounting, a relay killed -9 on the middle host is routed around, every host's clock was
+// measured and agrees, and every frame on the bridge stays between the hosts' addresses. A
+// secured Fast string across the hosts delivers; --secure is refused for the other vendors; a
+// host whose clock runs ahead of the start's lead is refused (a time namespace shifts it).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <net/if.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <condition_variable>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "services/bus/participant.hpp"
+#include "services/topics.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/cli_run.hpp"
+
+using namespace ridanet;
+using namespace std::chrono_literals;
+using test_support::ChildProcess;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kRidanet = std::string(RIDANET_BIN_DIR) + "/ridanet";
+const std::string kTests = std::string(RIDANET_BIN_DIR) + "/../tests";
+const std::string kDeploy = std::string(RIDANET_SOURCE_DIR) + "/deploy";
+const std::string kHosts = kDeploy + "/hosts/three-hosts.toml";
+
+std::string slurp(const std::string& p) {
+  return test_support::slurp_file(p);
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("ridanet_hosts_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// 6 stations of 5" pipe, a relay every 3 joints: two per host. 54.8 m (two spacings) still
+// closes, so a dead relay can be routed around (as in test_drill_string.cpp).
+std::vector<std::string> up_args(const std::string& dds, const fs::path& dir,
+                                 const std::string& hosts, const std::string& duration) {
+  return {kRidanet,       "up",
+          "--hosts",      hosts,
+          "--stations",   "6",
+          "--spacing-m",  "27.42",
+          "--pipe-id-mm", "108.6",
+          "--source",     "synthetic",
+          "--rate-hz",    "5",
+          "--dds",        dds,
+          "--duration",   duration,
+          "--summary",    (dir / "summary.json").string(),
+          "--run-dir",    (dir / "run").string()};
+}
+
+void expect_exact_accounting(const nlohmann::json& j) {
+  EXPECT_EQ(j.at("sent").get<uint64_t>(), j.at("delivered").get<uint64_t>() +
+                                              j.at("missing").get<uint64_t>() +
+                                              j.at("in_flight").get<uint64_t>())
+      << j.dump(2);
+  EXPECT_EQ(j.at("undetected_corrupted").get<uint64_t>(), 0u);
+  EXPECT_EQ(j.at("duplicates").get<uint64_t>(), 0u);
+}
+
+// Joins a host's network namespace for this thread and those it starts later (the observer's
+// DDS threads), as the launcher does.
+void enter_host(const std::string& netns) {
+  const int fd = open(("/run/netns/" + netns).c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(fd, 0) << netns;
+  ASSERT_EQ(setns(fd, CLONE_NEWNET), 0) << netns;
+  close(fd);
+}
+
+class StationWatch {
+ public:
+  explicit StationWatch(bus::Participant& p)
+      : reader_(p.reader<StationStats>(topics::kStationStats, topics::stats_qos())) {
+    reader_.on_data([this](const StationStats& s, const bus::SampleInfo&) {
+      std::lock_guard lk(mu_);
+      latest_[s.station_id] = s;
+      cv_.notify_all();
+    });
+  }
+  bool wait(const std::function<bool(const std::map<uint32_t, StationStats>&)>& pred,
+            std::chrono::milliseconds timeout) {
+    std::unique_lock lk(mu_);
+    return cv_.wait_for(lk, timeout, [&] { return pred(latest_); });
+  }
+
+ private:
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::map<uint32_t, StationStats> latest_;
+  bus::Reader<StationStats> reader_;
+};
+
+bool next_hop_is(const std::map<uint32_t, StationStats>& m, uint32_t station, uint32_t hop) {
+  auto it = m.find(station);
+  return it != m.end() && it->second.next_hop == hop && it->second.frames_tx > 0;
+}
+
+// The sandbox has lo, the bridge and the hosts' ports, nothing else to leave by.
+void expect_only_sandbox_interfaces() {
+  auto* list = if_nameindex();
+  ASSERT_NE(list, nullptr);
+  for (auto* i = list; i->if_index != 0; ++i) {
+    const std::string n = i->if_name;
+    EXPECT_TRUE(n == "lo" || n == "br0" || n == "h0-sw" || n == "h1-sw" || n == "h2-sw") << n;
+  }
+  if_freenameindex(list);
+}
+
+void expect_wire_stayed_inside(const nlohmann::json& tap) {
+  std::printf("bridge: %s\n", tap.dump().c_str());
+  EXPECT_GT(tap.at("ipv4_in_subnet").get<uint64_t>(), 100u) << "the tap saw no DDS traffic";
+  EXPECT_EQ(tap.at("ipv4_outside").get<uint64_t>(), 0u) << tap.dump(2);
+  EXPECT_EQ(tap.at("ipv6").get<uint64_t>(), 0u) << tap.dump(2);
+  EXPECT_EQ(tap.at("other").get<uint64_t>(), 0u) << tap.dump(2);
+  for (const char* port : {"h0-sw", "h1-sw", "h2-sw"})
+    EXPECT_GT(tap.at("interfaces").value(port, 0u), 0u) << port << " carried nothing";
+}
+
+class ThreeHosts : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ThreeHosts, DeliversRoutesAroundAKilledHostRelayAndStaysOnTheBridge) {
+  const auto dir = fresh_dir("kill_" + GetParam());
+  expect_only_sandbox_interfaces();
+  // The tap counts on the sandbox's side of every port; started before this thread moves.
+  const auto tap_json = (dir / "tap.json").string();
+  ChildProcess tap({kTests + "/wire_tap", "count", "--subnet", "10.77.0.0/24", "--out", tap_json},
+                   (dir / "tap.log").string());
+  enter_host("ridanet-h2");
+  auto observer = bus::Participant::create(
+      bus::Vendor::cyclonedds, 0,
+      bus::NetworkProfile::from_file(kDeploy + "/profiles/three-hosts-h2.toml"));
+  StationWatch watch(*observer);
+  auto args = up_args(GetParam(), dir, kHosts, "12");
+  args.push_back("--quiet");
+  ChildProcess up(args, (dir / "up.log").string());
+  ASSERT_TRUE(watch.wait([](const auto& m) { return next_hop_is(m, 1, 2); }, 60s))
+      << slurp((dir / "up.log").string());
+  const auto procs = nlohmann::json::parse(slurp((dir / "run" / "processes.json").string()));
+  nlohmann::json victim;
+  std::map<std::string, std::string> host_of;
+  for (const auto& p : procs["processes"]) {
+    host_of[p["name"].get<std::string>()] = p["host"].get<std::string>();
+    if (p["name"] == "relay-2") victim = p;
+  }
+  EXPECT_EQ(host_of["relay-0"], "h0");
+  EXPECT_EQ(host_of["relay-1"], "h0");
+  EXPECT_EQ(host_of["relay-2"], "h1");
+  EXPECT_EQ(host_of["relay-3"], "h1");
+  EXPECT_EQ(host_of["relay-5"], "h2");
+  ASSERT_FALSE(victim.is_null());
+  ASSERT_EQ(::kill(victim["pid"].get<pid_t>(), SIGKILL), 0);
+  const auto killed = bus::Clock::now();
+  ASSERT_TRUE(watch.wait([](const auto& m) { return next_hop_is(m, 1, 3); }, 10s))
+      << "station 1 (h0) never routed around the dead station 2 (h1)";
+  const double reroute_s = std::chrono::duration<double>(bus::Clock::now() - killed).count();
+  std::printf("%s: station 1 on h0 routed around station 2 on h1 %.2f s after kill -9\n",
+              GetParam().c_str(), reroute_s);
+  RecordProperty("reroute_after_kill_s", std::to_string(reroute_s));
+  EXPECT_LE(reroute_s, 2.5);  // lease 1 s + a 0.5 s stats period + slack, as on one host
+  ASSERT_TRUE(up.wait_exit(90s)) << "ridanet up did not finish";
+  ASSERT_TRUE(WIFEXITED(up.exit_status()) && WEXITSTATUS(up.exit_status()) == 0)
+      << slurp((dir / "up.log").string());
+  tap.signal(SIGTERM);
+  ASSERT_TRUE(tap.wait_exit(10s));
+  const auto j = nlohmann::json::parse(slurp((dir / "summary.json").string()));
+  expect_exact_accounting(j);
+  EXPECT_GT(j.at("delivered").get<uint64_t>(), j.at("sent").get<uint64_t>() / 2) << j.dump(2);
+  const auto& hosts = j.at("run").at("hosts");
+  ASSERT_EQ(hosts.size(), 3u) << j["run"].dump(2);
+  for (const auto& h : hosts) {
+    EXPECT_GT(h.at("clock_reports").get<int>(), 0) << h.dump();
+    // One kernel, one CLOCK_MONOTONIC: what is measured is the reports' latency alone.
+    EXPECT_LT(std::abs(h.at("clock_ahead_s").get<double>()), 0.05) << h.dump();
+  }
+  std::printf("%s: sent %llu delivered %llu missing %llu, all matched after %.2f s\n",
+              GetParam().c_str(), static_cast<unsigned long long>(j["sent"].get<uint64_t>()),
+              static_cast<unsigned long long>(j["delivered"].get<uint64_t>()),
+              static_cast<unsigned long long>(j["missing"].get<uint64_t>()),
+              j["run"]["startup_to_all_matched_s"].get<double>());
+  expect_wire_stayed_inside(nlohmann::json::parse(slurp(tap_json)));
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, ThreeHosts, ::testing::Values("cyclonedds", "fastdds", "mixed"),
+                         [](const auto& i) { return i.param; });
+
+TEST(ThreeHostsSecure, SecuredFastStringDelivers) {
+  const auto dir = fresh_dir("secure");
+  auto args = up_args("fastdds", dir, kHosts, "8");
+  args.insert(args.end(), {"--secure", "--quiet"});
+  ChildProcess up(args, (dir / "up.log").string());
+  ASSERT_TRUE(up.wait_exit(90s)) << "ridanet up did not finish";
+  ASSERT_TRUE(WIFEXITED(up.exit_status()) && WEXITSTATUS(up.exit_status()) == 0)
+      << slurp((dir / "up.log").string());
+  const auto j = nlohmann::json::parse(slurp((dir / "summary.json").string()));
+  expect_exact_accounting(j);
+  EXPECT_TRUE(j["run"]["secure"].get<bool>());
+  EXPECT_GE(j.at("sent").get<uint64_t>(), 15u);  // 8 s at 5 Hz, two samples a packet
+  EXPECT_LE(j.at("missing").get<uint64_t>(), 1u) << j.dump(2);
+  const auto sec = dir / "run" / "security";
+  EXPECT_TRUE(fs::exists(sec / "ca.pem"));
+  EXPECT_TRUE(fs::exists(sec / "relay-3.cert.pem"));
+  EXPECT_FALSE(fs::exists(sec / "ca.key.pem")) << "the run's CA key must not outlive the signing";
+  std::printf("secured fastdds across 3 hosts: sent %llu delivered %llu, matched after %.2f s\n",
+              static_cast<unsigned long long>(j["sent"].get<uint64_t>()),
+              static_cast<unsigned long long>(j["delivered"].get<uint64_t>()),
+              j["run"]["startup_to_all_matched_s"].get<double>());
+}
+
+TEST(ThreeHostsSecure, RefusedForCycloneAndMixedWithTheReason) {
+  for (const char* dds : {"cyclonedds", "mixed"}) {
+    const auto dir = fresh_dir(std::string("refuse_") + dds);
+    auto args = up_args(dds, dir, kHosts, "5");
+    args.insert(args.end(), {"--secure", "--quiet"});
+    ChildProcess up(args, (dir / "up.log").string());
+    ASSERT_TRUE(up.wait_exit(30s));
+    EXPECT_TRUE(WIFEXITED(up.exit_status()) && WEXITSTATUS(up.exit_status()) == 2) << dds;
+    const auto log = slurp((dir / "up.log").string());
+    EXPECT_NE(log.find("no security plugin"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(dir / "run" / "processes.json")) << "nothing may start";
+  }
+}
+
+TEST(ThreeHostsClock, AHostFarAheadIsRefused) {
+  // h1's processes run in a time namespace whose CLOCK_MONOTONIC is 5 s ahead (unshare
+  // --time): far past the start's 0.3 s lead.
+  const auto dir = fresh_dir("clock");
+  std::string hosts = slurp(kHosts);
+  const std::string key = "netns = \"ridanet-h1\"\n";
+  const auto at = hosts.find(key);
+  ASSERT_NE(at, std::string::npos);
+  hosts.insert(at + key.size(),
+               "exec_prefix = [\"unshare\", \"--time\", \"--monotonic\", \"5\", \"--fork\", "
+               "\"--kill-child\", \"--\"]\n");
+  // Profiles are relative to the hosts file: point them at the originals.
+  for (std::size_t p; (p = hosts.find("\"../profiles/")) != std::string::npos;)
+    hosts.replace(p, 13, "\"" + kDeploy + "/profiles/");
+  const auto path = dir / "clock-hosts.toml";
+  std::ofstream(path) << hosts;
+  auto args = up_args("cyclonedds", dir, path.string(), "5");
+  ChildProcess up(args, (dir / "up.log").string());
+  ASSERT_TRUE(up.wait_exit(60s));
+  EXPECT_TRUE(WIFEXITED(up.exit_status()) && WEXITSTATUS(up.exit_status()) == 1);
+  const auto log = slurp((dir / "up.log").string());
+  EXPECT_NE(log.find("refusing to start: host 'h1' runs at least"), std::string::npos) << log;
+}
+
+}  // namespace
