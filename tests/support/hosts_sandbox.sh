@@ -16,6 +16,10 @@ off6() { for f in /proc/sys/net/ipv6/conf/all/disable_ipv6 /proc/sys/net/ipv6/co
   [ -w "$f" ] && echo 1 > "$f"; done; true; }
 mkdir -p /run/netns
 mount -t tmpfs -o mode=0755 ridanet-netns /run/netns || { echo "hosts_sandbox: cannot mount /run/netns" >&2; exit 97; }
+# The sandbox namespace must outlive its last process (a launcher that enters a host
+# namespace leaves it empty, and the kernel would then delete every veth with an end here).
+touch /run/netns/ridanet-sandbox
+mount --bind /proc/self/ns/net /run/netns/ridanet-sandbox
 ip link set lo up
 off6
 if [ $unbridged = 0 ]; then ip link add br0 type bridge; ip link set br0 up; fi

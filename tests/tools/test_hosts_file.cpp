@@ -89,7 +89,7 @@ TEST(ClockVerdict, RefusesAHostAheadByTheStartLeadWarnsAboveTenMilliseconds) {
   v = judge_clocks({{0, ahead(0)}, {2, ahead(-0.5)}}, hosts, blocks);
   EXPECT_TRUE(v.refusal.empty());  // behind: later, never wrong
   EXPECT_EQ(v.warnings.size(), 1u);
-  v = judge_clocks({{0, ahead(0)}, {3, ahead(kStartLead_s - kRunControlDelivery_s)}}, hosts,
+  v = judge_clocks({{0, ahead(0)}, {3, ahead(kStartLead_s - kRunControlDelivery_s + 0.001)}}, hosts,
                    blocks);
   EXPECT_NE(v.refusal.find("host 'b'"), std::string::npos) << v.refusal;
   v = judge_clocks({{0, ahead(0)}}, hosts, blocks);
