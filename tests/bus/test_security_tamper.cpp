@@ -51,8 +51,15 @@ struct Outcome {
   nlohmann::json reader, bump;
 };
 
-// flip_from_end: which octet (from the end of the UDP payload) the bump inverts.
-Outcome run(const fs::path& dir, bool secure, int flip_from_end) {
+// The octet the bump inverts: 92 is where the sample's marker starts in a plain DATA datagram
+// of Fast DDS 2.9 (RTPS header 20, INFO_DST 16, INFO_TS 12, DATA header 24, encapsulation 4,
+// station_id 4 + padding 4, report_time_ns 8: dump.txt in the test's folder shows one). Fast
+// appends a statistics submessage (id 0x80) to every message, so the end is not the sample's.
+// On the secured bus octet 92 lies in the SEC_BODY ciphertext (RTPS header, SRTPS_PREFIX 24,
+// SEC_BODY header 8 end before octet 70 even with an INFO_DST).
+constexpr int kFlipAt = 92;
+
+Outcome run(const fs::path& dir, bool secure) {
   std::vector<std::string> sec_w, sec_r;
   if (secure) {
     bus::SecurityMaterialOptions o;
@@ -64,10 +71,11 @@ Outcome run(const fs::path& dir, bool secure, int flip_from_end) {
     sec_r = {"--security-dir", o.dir, "--identity", "reader"};
   }
   const auto bump_json = (dir / "bump.json").string();
-  ChildProcess bump({kTests + "/wire_tap", "bump", "--a", "h0-sw", "--b", "h1-sw", "--udp-port",
-                     std::to_string(kUserPort), "--flip-from-end", std::to_string(flip_from_end),
-                     "--min-payload", "100", "--marker", kMarkerHex, "--out", bump_json},
-                    (dir / "bump.log").string());
+  ChildProcess bump(
+      {kTests + "/wire_tap", "bump", "--a", "h0-sw", "--b", "h1-sw", "--udp-port",
+       std::to_string(kUserPort), "--flip-at", std::to_string(kFlipAt), "--min-payload", "100",
+       "--marker", kMarkerHex, "--out", bump_json, "--dump", (dir / "dump.txt").string()},
+      (dir / "bump.log").string());
   const auto reader_json = (dir / "reader.json").string();
   std::vector<std::string> r = {"/usr/bin/env",  "ip",         "netns",
                                 "exec",          "ridanet-h1", kTests + "/secure_peer",
@@ -95,8 +103,7 @@ Outcome run(const fs::path& dir, bool secure, int flip_from_end) {
 }
 
 TEST(Tamper, PlainRtpsDeliversTheAlteredSamples) {
-  // The last octet of a plain DATA datagram is the top octet of void_to_ns (secure_peer.cpp).
-  const auto o = run(fresh("plain"), false, 1);
+  const auto o = run(fresh("plain"), false);
   ASSERT_TRUE(o.reader.at("matched").get<bool>());
   EXPECT_GE(o.bump.at("tampered").get<uint64_t>(), kCount / 2);
   EXPECT_GE(o.bump.at("marker_seen").get<uint64_t>(), kCount / 2) << "samples cross in clear";
@@ -105,9 +112,7 @@ TEST(Tamper, PlainRtpsDeliversTheAlteredSamples) {
 }
 
 TEST(Tamper, SecuredBusDropsEveryTamperedDatagram) {
-  // 40 octets from the end: inside the encrypted body, before SRTPS_POSTFIX's 16-octet MAC and
-  // its headers (DDS Security 1.1 7.3.6.6), so it is the ciphertext that changes.
-  const auto o = run(fresh("secure"), true, 40);
+  const auto o = run(fresh("secure"), true);
   ASSERT_TRUE(o.reader.at("matched").get<bool>()) << "the reader must be matched to prove it";
   EXPECT_GE(o.bump.at("tampered").get<uint64_t>(), kCount / 2);
   EXPECT_EQ(o.bump.at("marker_seen").get<uint64_t>(), 0u) << "plaintext on the wire";

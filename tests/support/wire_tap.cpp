@@ -3,11 +3,11 @@
 //       counts every frame on every interface of its namespace but the bridge device (each
 //       port once per direction) until SIGTERM: IPv4 inside the subnet, IPv4 with a source or
 //       destination outside it, IPv6, ARP, anything else; writes JSON.
-//   wire_tap bump --a IF --b IF --udp-port P --flip-from-end K --min-payload N --marker HEX
-//                 --out FILE
+//   wire_tap bump --a IF --b IF --udp-port P --flip-at K --min-payload N --marker HEX
+//                 --out FILE [--dump FILE]
 //       a bump in the wire: forwards every frame between interfaces a and b (the two hosts'
 //       ports, not bridged), and in every UDP datagram to port P with at least N payload
-//       octets inverts the octet K from the end (a tampering middlebox); counts datagrams
+//       octets inverts octet K of the payload (a tampering middlebox); counts datagrams
 //       forwarded, tampered, and those whose payload contains MARKER (plaintext on the wire).
 // Raw AF_PACKET sockets, so it needs CAP_NET_RAW (the sandbox runs as root).
 #include <arpa/inet.h>
@@ -169,8 +169,9 @@ std::vector<uint8_t> hex(const std::string& s) {
   return v;
 }
 
-int bump(const std::string& ia, const std::string& ib, int port, std::size_t from_end,
-         std::size_t min_payload, const std::string& marker_hex, const std::string& out) {
+int bump(const std::string& ia, const std::string& ib, int port, std::size_t flip_at,
+         std::size_t min_payload, const std::string& marker_hex, const std::string& out,
+         const std::string& dump) {
   const auto marker = hex(marker_hex);
   const int sig = stop_fd();
   const int ifs[2] = {index_of(ia), index_of(ib)};
@@ -203,8 +204,14 @@ int bump(const std::string& ia, const std::string& ib, int port, std::size_t fro
             if (!marker.empty() &&
                 std::search(b, b + here, marker.begin(), marker.end()) != b + here)
               ++marker_seen;
-            if (payload >= min_payload && from_end >= 1 && from_end <= here && payload == here) {
-              buf[ip.udp_payload_offset + payload - from_end] ^= 0xFF;
+            if (payload >= min_payload && flip_at < here) {
+              if (tampered == 0 && !dump.empty()) {  // the first one, for whoever reads the test
+                std::ofstream d(dump);
+                for (std::size_t i = 0; i < here; ++i)
+                  d << std::hex << (i % 16 == 0 ? (i ? "\n" : "") : " ") << int(b[i]);
+                d << "\ninverted octet " << std::dec << flip_at << " of " << here << "\n";
+              }
+              buf[ip.udp_payload_offset + flip_at] ^= 0xFF;
               ++tampered;
             }
           }
@@ -231,9 +238,9 @@ int bump(const std::string& ia, const std::string& ib, int port, std::size_t fro
 int main(int argc, char** argv) {
   CLI::App app{"wire_tap: count or tamper with the frames between test hosts"};
   app.require_subcommand(1);
-  std::string subnet = "10.77.0.0/24", out, ia, ib, marker;
+  std::string subnet = "10.77.0.0/24", out, ia, ib, marker, dump;
   int port = 0;
-  std::size_t from_end = 1, min_payload = 0;
+  std::size_t flip_at = 0, min_payload = 0;
   auto* c = app.add_subcommand("count", "count frames by kind until SIGTERM");
   c->add_option("--subnet", subnet)->capture_default_str();
   c->add_option("--out", out)->required();
@@ -241,11 +248,12 @@ int main(int argc, char** argv) {
   b->add_option("--a", ia)->required();
   b->add_option("--b", ib)->required();
   b->add_option("--udp-port", port)->required();
-  b->add_option("--flip-from-end", from_end)->capture_default_str();
+  b->add_option("--flip-at", flip_at, "octet of the UDP payload to invert")->required();
+  b->add_option("--dump", dump, "write the first tampered datagram here (hex)");
   b->add_option("--min-payload", min_payload)->capture_default_str();
   b->add_option("--marker", marker, "hex octets to look for in the UDP payload");
   b->add_option("--out", out)->required();
   CLI11_PARSE(app, argc, argv);
   if (c->parsed()) return count(subnet, out);
-  return bump(ia, ib, port, from_end, min_payload, marker, out);
+  return bump(ia, ib, port, flip_at, min_payload, marker, out, dump);
 }
