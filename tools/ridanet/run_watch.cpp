@@ -60,18 +60,24 @@ std::size_t RunWatch::ready(std::size_t n) const {
 }
 
 bool RunWatch::all_reported_since(std::size_t n,
-                                  kit::LatestByKey<StationStats>::Clock::time_point since) const {
+                                  kit::LatestByKey<StationStats>::Clock::time_point since,
+                                  const std::set<uint32_t>& gone) const {
   for (uint32_t i = 0; i < n; ++i) {
+    if (gone.count(i)) continue;
     const auto t = stations.arrived(i);
     if (!t || *t < since) return false;
   }
   return true;
 }
 
-RunWatch::Progress RunWatch::decided_progress(std::size_t n) const {
+RunWatch::Progress RunWatch::decided_progress(std::size_t n, const std::set<uint32_t>& gone) const {
   Progress p;
   int64_t least = INT64_MAX;
   for (uint32_t i = 0; i < n; ++i) {
+    if (gone.count(i)) {
+      ++p.finished;
+      continue;
+    }
     const auto s = stations.get(i);
     if (!s) return {p.finished, -1};
     if (s->finished) ++p.finished;

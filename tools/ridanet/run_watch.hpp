@@ -8,6 +8,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "ridanet/types.hpp"
@@ -30,8 +31,10 @@ class RunWatch {
   // Stations 0..n-1 that hear all their neighbours.
   std::size_t ready(std::size_t n) const;
   // True when each of stations 0..n-1 reported after `since` (steady clock).
-  bool all_reported_since(std::size_t n,
-                          kit::LatestByKey<StationStats>::Clock::time_point since) const;
+  // `gone`: stations whose process exited during the run (killed): they never report again,
+  // never finish, and are not waited for.
+  bool all_reported_since(std::size_t n, kit::LatestByKey<StationStats>::Clock::time_point since,
+                          const std::set<uint32_t>& gone = {}) const;
   std::vector<StationView> station_views() const;
   // Conservative synchronisation: how many of stations 0..n-1 reported that they decided the
   // whole run, and the least model time any of them has decided (-1 until all reported).
@@ -39,7 +42,7 @@ class RunWatch {
     std::size_t finished = 0;
     int64_t min_model_ns = -1;
   };
-  Progress decided_progress(std::size_t n) const;
+  Progress decided_progress(std::size_t n, const std::set<uint32_t>& gone = {}) const;
   // The worst overdue decision over the stations' latest reports (model s).
   double max_lag_s() const;
   std::vector<StreamStats> stream_list() const { return streams.samples(); }

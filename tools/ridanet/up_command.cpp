@@ -24,6 +24,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "bha/command_auth.hpp"
@@ -575,14 +576,27 @@ void run_up(UpOptions& o) {
   int64_t last_progress_mono = monotonic_ns();
   int64_t last_progress_model = -1;
   bool finished = false;
+  // Stations of a relay process that exited (killed), and when: not waited for while they stay
+  // silent. The string routes around them; one started again reports again and counts again.
+  using WatchClock = kit::LatestByKey<StationStats>::Clock;
+  std::map<uint32_t, WatchClock::time_point> gone_at;
+  std::set<uint32_t> gone;
   while (!interrupted) {
     const int exited = group.wait_any(milliseconds(0));
     if (exited >= 0) {
       const auto& c = group.children()[static_cast<std::size_t>(exited)];
       fmt::print(stderr, "ridanet up: {} exited during the run (status {}); see {}\n", c.spec.name,
                  c.status, c.spec.log_path);
+      int first = 0, last = -1;
+      if (std::sscanf(c.spec.name.c_str(), "relay-%d-%d", &first, &last) == 1) last = first;
+      for (int k = first; k <= last; ++k) gone_at[static_cast<uint32_t>(k)] = WatchClock::now();
     }
-    const auto progress = watch.decided_progress(n);
+    gone.clear();
+    for (const auto& [k, at] : gone_at) {
+      const auto seen = watch.stations.arrived(k);
+      if (!seen || *seen <= at) gone.insert(k);
+    }
+    const auto progress = watch.decided_progress(n, gone);
     if (progress.finished == n) {
       finished = true;
       break;
@@ -629,7 +643,7 @@ void run_up(UpOptions& o) {
   const int64_t stop_model =
       finished ? static_cast<int64_t>(pl.duration_s * 1e9)
                : std::max<int64_t>(0, std::min(clock.model_at(stop_mono),
-                                               watch.decided_progress(n).min_model_ns));
+                                               watch.decided_progress(n, gone).min_model_ns));
   const double run_lag_s = static_cast<double>(monotonic_ns() - end) * 1e-9 * o.time_scale;
   rc.state = RunState::RUN_STOPPING;
   control.write(rc);
@@ -642,7 +656,7 @@ void run_up(UpOptions& o) {
       },
       steady_clock::now() + seconds(5));
   // Every station's frozen report (sent after the stop) must be in before the summary is made.
-  watch.stations.wait_until([&] { return watch.all_reported_since(n, stop_seen); },
+  watch.stations.wait_until([&] { return watch.all_reported_since(n, stop_seen, gone); },
                             steady_clock::now() + seconds(5));
   auto streams = watch.stream_list();
   auto stations = watch.station_views();
