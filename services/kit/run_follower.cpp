@@ -29,6 +29,11 @@ bool RunFollower::stopping() const {
   return latest_ && latest_->state == RunState::RUN_STOPPING;
 }
 
+bool RunFollower::launcher_gone() const {
+  const auto m = reader_.matched();
+  return m.total_count > 0 && m.current_count == 0;
+}
+
 std::optional<ModelClock> RunFollower::clock() const {
   std::lock_guard lk(mu_);
   if (!latest_ || latest_->state != RunState::RUN_RUNNING) return std::nullopt;

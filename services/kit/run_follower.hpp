@@ -25,6 +25,9 @@ class RunFollower {
 
   std::optional<RunControl> latest() const;
   bool stopping() const;
+  // True once the launcher's run-control writer was matched and is no longer (the launcher
+  // ended): nobody is left to stop this process, e.g. on a host the launcher did not start.
+  bool launcher_gone() const;
   // The run's clock once it runs (nullopt before).
   std::optional<ModelClock> clock() const;
 

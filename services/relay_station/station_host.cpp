@@ -421,10 +421,11 @@ struct StationHost::Impl {
       if (!rung && wake > mono) lag.add(monotonic_ns() - wake);
     }
     // 3. Final report: the state at the end (or at the stop), repeated until the launcher
-    // ends us, so a late reader still gets it (keep-last 1, reliable).
+    // ends us, so a late reader still gets it (keep-last 1, reliable) — or until it is gone
+    // (a process another launcher started, on a host of a string across hosts).
     publish_stats();
     if (!all_finished_reported) log_final();
-    while (!stop) {
+    while (!stop && !follower->launcher_gone()) {
       bell.wait_until(steady_at(monotonic_ns() + period));
       if (!stop) publish_stats();
     }

@@ -236,23 +236,65 @@ TEST(ThreeHostsSecure, RefusedForCycloneAndMixedWithTheReason) {
   }
 }
 
+// A copy of the example hosts file in `dir` with its profiles made absolute and `edit` applied.
+std::string hosts_copy(const fs::path& dir, const std::function<void(std::string&)>& edit) {
+  std::string hosts = slurp(kHosts);
+  for (std::size_t p; (p = hosts.find("\"../profiles/")) != std::string::npos;)
+    hosts.replace(p, 13, "\"" + kDeploy + "/profiles/");
+  edit(hosts);
+  const auto path = dir / "hosts.toml";
+  std::ofstream(path) << hosts;
+  return path.string();
+}
+
+TEST(ThreeHostsExternal, SomethingElseStartsTheMiddleHostFromTheWrittenCommands) {
+  // h1 is "external": the launcher writes host-h1.sh and waits; here the test is the other
+  // launcher, running the script in h1's namespace as ssh or systemd would on a real machine.
+  const auto dir = fresh_dir("external");
+  const auto hosts = hosts_copy(dir, [](std::string& h) {
+    const std::string from = "start = \"netns\"\nnetns = \"ridanet-h1\"";
+    const auto at = h.find(from);
+    ASSERT_NE(at, std::string::npos);
+    h.replace(at, from.size(), "start = \"external\"");
+  });
+  auto args = up_args("cyclonedds", dir, hosts, "6");
+  args.push_back("--quiet");
+  ChildProcess up(args, (dir / "up.log").string());
+  const auto script = dir / "run" / "host-h1.sh";
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (!fs::exists(script) && std::chrono::steady_clock::now() < deadline && up.running() &&
+         !up.wait_exit(50ms)) {
+  }
+  ASSERT_TRUE(fs::exists(script)) << slurp((dir / "up.log").string());
+  ChildProcess other({"/usr/bin/env", "ip", "netns", "exec", "ridanet-h1", "sh", script.string()},
+                     (dir / "other-launcher.log").string());
+  ASSERT_TRUE(up.wait_exit(90s)) << "ridanet up did not finish";
+  ASSERT_TRUE(WIFEXITED(up.exit_status()) && WEXITSTATUS(up.exit_status()) == 0)
+      << slurp((dir / "up.log").string());
+  EXPECT_TRUE(other.wait_exit(20s)) << "the external host's relays did not end with the run";
+  const auto j = nlohmann::json::parse(slurp((dir / "summary.json").string()));
+  expect_exact_accounting(j);
+  EXPECT_LE(j.at("missing").get<uint64_t>(), 1u) << j.dump(2);
+  EXPECT_GE(j.at("sent").get<uint64_t>(), 10u);
+  const auto procs = nlohmann::json::parse(slurp((dir / "run" / "processes.json").string()));
+  int external = 0;
+  for (const auto& p : procs["processes"]) external += p.value("external", false) ? 1 : 0;
+  EXPECT_EQ(external, 2);  // relay-2 and relay-3
+}
+
 TEST(ThreeHostsClock, AHostFarAheadIsRefused) {
   // h1's processes run in a time namespace whose CLOCK_MONOTONIC is 5 s ahead (unshare
   // --time): far past the start's 0.3 s lead.
   const auto dir = fresh_dir("clock");
-  std::string hosts = slurp(kHosts);
-  const std::string key = "netns = \"ridanet-h1\"\n";
-  const auto at = hosts.find(key);
-  ASSERT_NE(at, std::string::npos);
-  hosts.insert(at + key.size(),
-               "exec_prefix = [\"unshare\", \"--time\", \"--monotonic\", \"5\", \"--fork\", "
-               "\"--kill-child\", \"--\"]\n");
-  // Profiles are relative to the hosts file: point them at the originals.
-  for (std::size_t p; (p = hosts.find("\"../profiles/")) != std::string::npos;)
-    hosts.replace(p, 13, "\"" + kDeploy + "/profiles/");
-  const auto path = dir / "clock-hosts.toml";
-  std::ofstream(path) << hosts;
-  auto args = up_args("cyclonedds", dir, path.string(), "5");
+  const auto path = hosts_copy(dir, [](std::string& h) {
+    const std::string key = "netns = \"ridanet-h1\"\n";
+    const auto at = h.find(key);
+    ASSERT_NE(at, std::string::npos);
+    h.insert(at + key.size(),
+             "exec_prefix = [\"unshare\", \"--time\", \"--monotonic\", \"5\", \"--fork\", "
+             "\"--kill-child\", \"--\"]\n");
+  });
+  auto args = up_args("cyclonedds", dir, path, "5");
   ChildProcess up(args, (dir / "up.log").string());
   ASSERT_TRUE(up.wait_exit(60s));
   EXPECT_TRUE(WIFEXITED(up.exit_status()) && WEXITSTATUS(up.exit_status()) == 1);
