@@ -104,6 +104,8 @@ TEST_F(Security, ForeignCertificateAndUnsecuredParticipantNeverMatch) {
   auto rg = good->reader<StationStats>(kTopic, bus::Qos::reliable_keep_all());
   // The valid one matches: discovery works, so silence from the others is their rejection.
   ASSERT_TRUE(rg.wait_for_writers(1, in(15s)));
+  // Both sides: volatile samples written before the writer has matched would never go out.
+  ASSERT_TRUE(w.wait_for_readers(1, in(15s)));
   for (uint32_t k = 0; k < 10; ++k) w.write(stats(k));
   ASSERT_TRUE(rg.wait_for_samples(10, in(10s)));
   // Three more seconds (several SPDP periods and handshake attempts) with nothing.
