@@ -201,7 +201,7 @@ struct StationHost::Impl {
       auto h = std::make_unique<Hosted>();
       h->cfg = std::move(cfg);
       if (!opt.shared_participant || !shared)
-        h->participant = bus::Participant::create(opt.vendor, opt.domain);
+        h->participant = bus::Participant::create(opt.vendor, opt.domain, opt.profile);
       else
         h->participant = shared;
       if (opt.shared_participant) shared = h->participant;
@@ -479,10 +479,11 @@ struct StationHost::Impl {
       if (!rung && wake > mono) lag.add(monotonic_ns() - wake);
     }
     // 3. Final report: the state at the end (or at the stop), repeated until the launcher
-    // ends us, so a late reader still gets it (keep-last 1, reliable).
+    // ends us, so a late reader still gets it (keep-last 1, reliable) — or until it is gone
+    // (a process another launcher started, on a host of a string across hosts).
     publish_stats();
     if (!all_finished_reported) log_final();
-    while (!stop) {
+    while (!stop && !follower->launcher_gone()) {
       bell.wait_until(steady_at(monotonic_ns() + period));
       if (!stop) publish_stats();
     }
