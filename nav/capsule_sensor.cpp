@@ -48,7 +48,10 @@ CapsuleSensor::CapsuleSensor(const CapsuleSensorConfig& config)
 CapsuleSensorSample CapsuleSensor::sample(double time_s, const SpinSample& spin) {
   const double dt = 1.0 / config_.sample_rate_hz;
   CapsuleSensorSample out;
-  if (drilling_) {
+  if (config_.plan) {
+    out.drilling = config_.plan->kinematics_at(time_s).string;
+    out.truth = config_.plan->truth(time_s, spin.angle_rad, spin.rate_radps, spin.accel_radps2);
+  } else if (drilling_) {
     out.drilling = drilling_->at(time_s);
     const DrillingState& d = out.drilling;
     out.truth = spin_truth(frame_, time_s, spin.angle_rad + d.angle_rad,

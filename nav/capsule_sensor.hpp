@@ -17,17 +17,23 @@
 // call, so the caller must call it once per sensor instant, in time order. One seed -> one
 // realisation: the same calls give bit-identical samples.
 //
+// With config.plan, the truth is the plan's (nav/drilling_plan.hpp: the capsule moving along a
+// well path, Earth rate, gravity, transport rate and Coriolis where it is) with the motor's spin
+// on top of the string's.
+//
 // Base attitude: roll / pitch / azimuth of body x (dcm_nb_from_roll_pitch_azimuth, aerospace
 // Z-Y-X), or the borehole form inclination / azimuth / tool face with body z along the hole
 // (dcm_nb_from_inclination_azimuth_toolface, nav/hole_direction.hpp).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 #include <Eigen/Core>
 
 #include "nav/drilling_motion.hpp"
+#include "nav/drilling_plan.hpp"
 #include "nav/hole_direction.hpp"
 #include "nav/imu_error_model.hpp"
 #include "nav/imu_measurement.hpp"
@@ -55,6 +61,10 @@ struct CapsuleSensorConfig {
   // Drilling: the string turns the capsule about the hole axis on top of the motor's spin, and
   // shakes it (nav/drilling_motion.hpp). Unset: the capsule moves only with the motor.
   std::optional<DrillingMotionParams> drilling;
+  // Drilling a well path (nav/drilling_plan.hpp): the base attitude, position and motion follow
+  // the plan in time, its string windows turn and shake the capsule; replaces base_dcm_nb,
+  // latitude_rad, height_m and `drilling`.
+  std::shared_ptr<const DrillingPlan> plan;
   std::uint64_t seed = 1;
 };
 
