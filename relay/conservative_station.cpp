@@ -80,7 +80,8 @@ void ConservativeStation::set_present(int neighbour, bool present, TimeNs now_ns
   v.present = present;
   // The engine's view is kept apart: a restarted neighbour's first promise may come before
   // its liveliness does (Fast DDS), and only the latter brings its routes back.
-  if (v.engine_alive != present && started_) {
+  // Before the first step only a neighbour marked absent at the start can come alive here.
+  if (v.engine_alive != present && (started_ || present)) {
     if (!present) {
       // Dead from its last promise on; the route table hears of it a lease later.
       const TimeNs last = v.last.promise.any_ns == kNever ? decided_ns_ + 1 : v.last.promise.any_ns;
@@ -103,6 +104,13 @@ void ConservativeStation::set_present(int neighbour, bool present, TimeNs now_ns
   // Should it come back (a restarted station), it counts from its first promise on.
   v.last.promise = {decided_ns_ + 1, decided_ns_ + 1, decided_ns_ + 1};
   v.last.need_ns = kNever;
+}
+
+void ConservativeStation::set_absent_at_start(int neighbour, TimeNs now_ns) {
+  auto it = neighbours_.find(neighbour);
+  if (started_ || it == neighbours_.end() || it->second.present || !it->second.engine_alive) return;
+  it->second.engine_alive = false;
+  engine_.set_neighbour_alive(neighbour, false, now_ns);
 }
 
 TimeNs ConservativeStation::settled_ns() const {

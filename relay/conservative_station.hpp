@@ -75,6 +75,11 @@ class ConservativeStation {
   // A neighbour the transport knows to exist (discovered), or no longer (liveliness lost:
   // its promise is void from then on; `now_ns` is the model time this happens at).
   void set_present(int neighbour, bool present, TimeNs now_ns);
+  // Before the first step: a neighbour the transport has not discovered by the start (a relay
+  // that enters a growing string later) is no route either, until set_present says it is. A
+  // string whose stations all matched before the start (what `ridanet up` waits for) never
+  // calls it.
+  void set_absent_at_start(int neighbour, TimeNs now_ns);
 
   // Decides everything the neighbours' promises allow, up to `pace_ns` (pace real: the wall
   // clock in model time; pace max: kNever). Frames go to `sink` (through a promise check).

@@ -384,6 +384,10 @@ struct StationHost::Impl {
       // Discovery before the start: every neighbour the launcher saw matched is present.
       for (const auto& n : h->cfg.neighbours)
         if (h->air->matched(n.index)) h->sync->set_present(n.index, true, t0);
+      // One that was not (a relay not yet in a growing string's hole) is no route until it is:
+      // frames offered to it would be lost unanswered.
+      for (const auto& n : h->cfg.neighbours)
+        if (!h->air->matched(n.index)) h->sync->set_absent_at_start(n.index, t0);
     }
     int64_t next_stats = monotonic_ns();
     bool all_finished_reported = false;
