@@ -175,7 +175,9 @@ Scenario parse_scenario_toml(std::string_view text, const std::string& source_na
   Reader r(source_name, s);
   r.check_keys(root, "",
                {"name", "description", "chain", "path", "pipe", "log_distance", "radio", "stream",
-                "mac", "energy"});
+                "mac", "energy", "drilling"});
+  // [drilling] is the drilling schedule's (tools/ridanet/drilling_scenario.hpp reads and checks
+  // it); the radio string does not depend on it.
   r.string(&root, "", "name", s.name);
   r.string(&root, "", "description", s.description);
 

@@ -27,6 +27,7 @@
 #include "nav/magnetometer_model.hpp"
 #include "nav/record_reader.hpp"
 #include "relay/scenario.hpp"
+#include "services/kit/drilling_plan_options.hpp"
 #include "services/kit/endpoints.hpp"
 #include "services/kit/service_run.hpp"
 
@@ -70,6 +71,7 @@ struct Options {
   double drill_stop_s = std::numeric_limits<double>::infinity();
   double drill_ramp_s = 5.0;
   std::optional<double> stick_slip, axial_g, lateral_g;  // override the level's figures
+  kit::DrillingPlanOptions plan;  // --well: drill a well path (the string's figures from above)
 };
 
 // The shaft's spin at model time t from the encoder samples around it.
@@ -132,16 +134,19 @@ bha::CapsuleEngineConfig engine_config(const Options& o, const relay::PacketForm
     s.base_dcm_nb = nav::dcm_nb_from_roll_pitch_azimuth(o.roll_deg * kDeg, o.pitch_deg * kDeg,
                                                         o.azimuth_deg * kDeg);
   }
-  if (o.motion == "drilling") {
-    nav::DrillingMotionParams d;
-    d.rpm = o.rpm;
-    d.start_s = o.drill_start_s;
-    d.stop_s = o.drill_stop_s;
-    d.ramp_s = o.drill_ramp_s;
-    d = nav::drilling_vibration(o.vibration, d);
-    if (o.stick_slip) d.torsional_fraction = *o.stick_slip;
-    if (o.axial_g) d.axial_mps2 = *o.axial_g * nav::kStandardGravity_mps2;
-    if (o.lateral_g) d.lateral_mps2 = *o.lateral_g * nav::kStandardGravity_mps2;
+  nav::DrillingMotionParams d;
+  d.rpm = o.rpm;
+  d.start_s = o.drill_start_s;
+  d.stop_s = o.drill_stop_s;
+  d.ramp_s = o.drill_ramp_s;
+  d = nav::drilling_vibration(o.vibration, d);
+  if (o.stick_slip) d.torsional_fraction = *o.stick_slip;
+  if (o.axial_g) d.axial_mps2 = *o.axial_g * nav::kStandardGravity_mps2;
+  if (o.lateral_g) d.lateral_mps2 = *o.lateral_g * nav::kStandardGravity_mps2;
+  if (!o.plan.well.empty()) {
+    // The plan's truth replaces the fixed base attitude and the single drilling window.
+    s.plan = kit::make_drilling_plan(o.plan, d, s.latitude_rad, o.lon_deg * kDeg, o.height_m);
+  } else if (o.motion == "drilling") {
     nav::DrillingMotion check(d);  // bad figures fail here, at start, naming the field
     s.drilling = d;
   }
@@ -371,6 +376,7 @@ int main(int argc, char** argv) {
   app.add_option("--drill-ramp-s", o.drill_ramp_s, "Drilling: speed ramp at start and stop")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  kit::add_drilling_plan_options(app, o.plan);
   app.add_option("--backfill-per-output", o.backfill_per_output,
                  "Re-sent samples per output interval, at most")
       ->capture_default_str();
@@ -380,7 +386,7 @@ int main(int argc, char** argv) {
     svc.start(o.service);
     return run(o, svc);
   } catch (const nav::CsvError& e) {
-    fmt::print(stderr, "ridanet-capsule: --record: {}\n", e.what());
+    fmt::print(stderr, "ridanet-capsule: {}\n", e.what());  // FILE:LINE: what, what to do
     return 2;
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "ridanet-capsule: {}\n", e.what());

@@ -23,6 +23,8 @@
 #include "nav/increment_csv.hpp"
 #include "nav/online_navigator.hpp"
 #include "nav/online_navigator_preset.hpp"
+#include "nav/survey.hpp"
+#include "services/kit/drilling_plan_options.hpp"
 #include "services/kit/endpoints.hpp"
 #include "services/kit/service_run.hpp"
 
@@ -51,6 +53,9 @@ struct Options {
   double hold_s = 3.0;  // how long a gap in the sequence is waited for before it is bridged
   double md_m = 0.0;
   bool no_rotation = false;
+  // --well: the surveys' md from the drilling plan the capsule follows (the rig's depth), and
+  // their positions by minimum curvature from its start point (the tie-on).
+  kit::DrillingPlanOptions plan;
 };
 
 nav::OnlineNavigatorConfig nav_config(const Options& o) {
@@ -220,6 +225,13 @@ int run(const Options& o, kit::ServiceRun& svc) {
 
   nav::OnlineNavigator navigator(nav_config(o));
   navigator.set_measured_depth_m(o.md_m);
+  // The string's figures do not change md; the plan is only asked for depth and the tie-on.
+  nav::DrillingMotionParams no_string;
+  no_string.ramp_s = 0.0;
+  const auto plan =
+      kit::make_drilling_plan(o.plan, no_string, o.lat_deg * kDeg, o.lon_deg * kDeg, o.height_m);
+  std::vector<nav::SurveyStation> surveyed;
+  nlohmann::json surveys_json = nlohmann::json::array();
   std::ofstream csv(dir / "navigator-input.csv");
   nav::write_increment_csv_header(csv);
 
@@ -244,7 +256,38 @@ int run(const Options& o, kit::ServiceRun& svc) {
     st.azi_rad = sv.azimuth_rad;
     st.sigma_inc_rad = sv.inclination_sigma_rad;
     st.sigma_azi_rad = sv.azimuth_sigma_rad;
+    if (plan) {
+      // The rig's depth when the pumps went off (the stop's start): the string stands still
+      // from then on, while the stop's last quiet sample may already be a few cm into the
+      // next stand (the string's speed ramps up from rest).
+      st.md_m = plan->md_at(static_cast<double>(sv.start_ns) * 1e-9);
+      // Minimum curvature through every survey so far, from the plan's start (the tie-on).
+      const auto tie = plan->path().at_md(plan->start_md_m());
+      surveyed.push_back({st.md_m, sv.inclination_rad, sv.azimuth_rad});
+      if (surveyed.size() > 1 && !(surveyed.back().md_m > surveyed[surveyed.size() - 2].md_m)) {
+        // Two stops at one depth (a stop split by a pause): the later survey replaces it.
+        surveyed.erase(surveyed.end() - 2);
+      }
+      const auto pts = nav::minimum_curvature(surveyed, {tie.tvd_m, tie.north_m, tie.east_m});
+      st.tvd_m = pts.back().tvd_m;
+      st.north_m = pts.back().north_m;
+      st.east_m = pts.back().east_m;
+      st.dls_rad_per_m = pts.back().dogleg_severity_radpm;
+    }
     survey_out.write(st);
+    surveys_json.push_back({{"station_index", st.station_index},
+                            {"stop_index", sv.stop_index},
+                            {"start_s", static_cast<double>(sv.start_ns) * 1e-9},
+                            {"end_s", static_cast<double>(sv.end_ns) * 1e-9},
+                            {"rotated", sv.rotated},
+                            {"md_m", st.md_m},
+                            {"inc_rad", st.inc_rad},
+                            {"azi_rad", st.azi_rad},
+                            {"sigma_inc_rad", st.sigma_inc_rad},
+                            {"sigma_azi_rad", st.sigma_azi_rad},
+                            {"tvd_m", st.tvd_m},
+                            {"north_m", st.north_m},
+                            {"east_m", st.east_m}});
     fmt::print(stderr,
                "navigator: survey {} at md {:.1f} m: inc {:.3f} ± {:.3f}°, azi {:.3f} ± {:.3f}°\n",
                st.station_index, st.md_m, st.inc_rad / kDeg, st.sigma_inc_rad / kDeg,
@@ -254,6 +297,9 @@ int run(const Options& o, kit::ServiceRun& svc) {
     const int64_t mono = kit::monotonic_ns();
     while (auto row = order.next(mono, hold_ns)) {
       nav::write_increment_csv_row(csv, row->seq, row->sample);
+      if (plan)
+        navigator.set_measured_depth_m(
+            plan->md_at(static_cast<double>(row->sample.time_ns) * 1e-9));
       const int64_t t0 = kit::monotonic_ns();
       const auto step = navigator.push(row->sample);
       cost_us.push_back(static_cast<double>(kit::monotonic_ns() - t0) * 1e-3);
@@ -318,6 +364,7 @@ int run(const Options& o, kit::ServiceRun& svc) {
       {"final_pitch_deg", out.attitude.pitch_rad / kDeg},
       {"final_azimuth_deg", out.attitude.azimuth_rad / kDeg},
       {"final_azimuth_sigma_deg", out.attitude_sigma_rad[2] / kDeg},
+      {"survey_stations", surveys_json},
       // The same samples through the same filter, offline.
       {"replay_command",
        fmt::format("ridanet nav {} --format increments --imu {} --alignment-s {} "
@@ -367,12 +414,17 @@ int main(int argc, char** argv) {
   app.add_option("--hold-s", o.hold_s,
                  "How long a gap is waited for before it is bridged (model s)")
       ->capture_default_str();
-  app.add_option("--md-m", o.md_m, "Measured depth of the surveys")->capture_default_str();
+  app.add_option("--md-m", o.md_m, "Measured depth of the surveys (without --well)")
+      ->capture_default_str();
+  kit::add_drilling_plan_options(app, o.plan);
   CLI11_PARSE(app, argc, argv);
   kit::ServiceRun svc("ridanet-navigator");
   try {
     svc.start(o.service);
     return run(o, svc);
+  } catch (const nav::CsvError& e) {
+    fmt::print(stderr, "ridanet-navigator: {}\n", e.what());
+    return 2;
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "ridanet-navigator: {}\n", e.what());
     return 2;

@@ -2,7 +2,7 @@
 file(GLOB TEST_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # Tests of the CLI's pure parts compile the part itself instead (rules below).
 list(FILTER TEST_SRCS EXCLUDE REGEX
-            "/test_(measure_view|sweep_plot|verify_command|nav_increments|monitor_state|monitor_server)\\.cpp$")
+            "/test_(measure_view|sweep_plot|verify_command|nav_increments|monitor_state|monitor_server|growing_string)\\.cpp$")
 if(NOT RIDANET_WITH_BUS)  # `ridanet up` is built with the bus only
   list(FILTER TEST_SRCS EXCLUDE REGEX "/test_up_virtual\\.cpp$")
 endif()
@@ -21,6 +21,12 @@ ridanet_add_test(tools_test_sweep_plot
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_plot.cpp
           ${CMAKE_SOURCE_DIR}/tools/ridanet/sweep_plot.cpp
   LIBS nlohmann_json::nlohmann_json fmt::fmt LABELS tools)
+
+# The relay string as a well is drilled, and where its link budget stops closing.
+ridanet_add_test(tools_test_growing_string
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_growing_string.cpp
+          ${CMAKE_SOURCE_DIR}/tools/ridanet/growing_string.cpp
+  LIBS ridanet_relay fmt::fmt LABELS tools)
 
 # ridanet verify, run as a user would, on logs the test writes with bha/sample_log.hpp.
 ridanet_add_test(tools_test_verify_command

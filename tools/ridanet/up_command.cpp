@@ -15,18 +15,25 @@
 #include <condition_variable>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <thread>
 
 #include "bha/command_auth.hpp"
+#include "nav/drilling_plan.hpp"
 #include "relay/chain_budget.hpp"
 #include "relay/scenario_writer.hpp"
+#include "relay/station_config.hpp"
 #include "services/bus/participant.hpp"
 #include "services/kit/endpoints.hpp"
 #include "services/kit/model_clock.hpp"
 #include "services/kit/stop_signals.hpp"
 #include "tools/ridanet/commands.hpp"
+#include "tools/ridanet/drilling_scenario.hpp"
+#include "tools/ridanet/drilling_summary.hpp"
+#include "tools/ridanet/growing_string.hpp"
 #include "tools/ridanet/measure_view.hpp"
 #include "tools/ridanet/monitor_service.hpp"
 #include "tools/ridanet/monitor_terminal.hpp"
@@ -82,6 +89,10 @@ struct UpOptions {
   std::string monitor;       // --monitor ADDR:PORT: serve ridanet monitor's page during the run
   std::string monitor_plan;  // --monitor-plan FILE.csv: the planned well path for its page
   std::string record;        // --record FILE.mcap: record every topic during the run
+  // Drilling a well (the scenario's [drilling] table; these override it).
+  std::string well;
+  std::optional<int> stands;
+  std::optional<double> start_md_m;
 };
 
 std::string self_dir() {
@@ -107,20 +118,8 @@ int stations_per_process_for(std::size_t n) {
   return static_cast<int>((n + procs - 1) / procs);
 }
 
-// Why a hop does not close, in the words an engineer checks first.
 std::string why_not(const relay::Scenario& s, const relay::HopBudget& h) {
-  if (s.path == relay::PathModel::pipe &&
-      (!h.pipe.body.propagates || !h.pipe.tool_joint.propagates))
-    return fmt::format(
-        "the {} bore is below the TE11 cutoff ({:.2f} GHz) at {:.3f} GHz: the field "
-        "decays, {:.0f} dB over {:.1f} m",
-        h.pipe.body.propagates ? "tool-joint" : "pipe-body",
-        (h.pipe.body.propagates ? h.pipe.tool_joint : h.pipe.body).cutoff_hz * 1e-9,
-        s.frequency_hz() * 1e-9, h.path_loss_db, h.distance_m);
-  return fmt::format(
-      "path loss {:.1f} dB over {:.1f} m leaves {:.1f} dBm, {:.1f} dB under the radio's "
-      "sensitivity",
-      h.path_loss_db, h.distance_m, h.rx_power_dbm, -h.margin_db);
+  return why_hop_does_not_close(s, h);
 }
 
 nlohmann::json link_budget_json(const relay::ChainBudget& budget) {
@@ -176,7 +175,168 @@ struct Plan {
   fs::path dir;
   std::string scenario_file;
   double duration_s = 0.0;
+  // Drilling: the schedule the capsule and the navigator share, and their flags.
+  std::shared_ptr<const nav::DrillingPlan> drilling;
+  std::vector<std::string> plan_args;    // both services
+  std::vector<std::string> string_args;  // the capsule: the string's rotation and vibration
+  // Relays that enter the hole during the run: started when the BHA passes their depth.
+  struct Join {
+    int station = 0;
+    double md_m = 0.0;
+    double model_s = 0.0;  // when the plan's md passes md_m
+    ChildSpec spec;
+    bool started = false;
+    double started_model_s = 0.0;
+    std::optional<double> heard_model_s;  // first report hearing all its neighbours
+  };
+  std::vector<Join> joins;
 };
+
+// Model time at which the plan's md first exceeds md_m (it rises only while drilling).
+double time_at_md(const nav::DrillingPlan& plan, double md_m) {
+  double lo = 0.0, hi = plan.duration_s();
+  for (int i = 0; i < 100 && hi - lo > 1e-6; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (plan.md_at(mid) > md_m ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+// --well / the scenario's [drilling]: the plan, checked before anything starts (a bad well
+// file is one line FILE:LINE and exit 2), the link budget walked as the string grows (refused
+// at the first depth where it cannot close), and the run's string and duration from it.
+void plan_drilling(UpOptions& o, Plan& pl) {
+  std::optional<DrillingScenario> d;
+  try {
+    if (!o.scenario.scenario_file.empty()) d = load_drilling_scenario(o.scenario.scenario_file);
+  } catch (const relay::ScenarioError& e) {
+    fmt::print(stderr, "ridanet up: {}\n", e.what());
+    throw Exit{2};
+  }
+  if (!d && o.well.empty() && !o.stands && !o.start_md_m) return;
+  if (!d) d.emplace();
+  if (!o.well.empty()) d->well = o.well;
+  if (o.stands) d->stands = *o.stands;
+  if (o.start_md_m) d->start_md_m = o.start_md_m;
+  if (d->well.empty()) {
+    fmt::print(stderr,
+               "ridanet up: drilling needs a well path: --well FILE.csv or well = \"...\" in the "
+               "scenario's [drilling] table\n");
+    throw Exit{2};
+  }
+  if (o.source != "capsule" || o.air != "dds") {
+    fmt::print(stderr, "ridanet up: drilling a well needs --source capsule and --air dds\n");
+    throw Exit{2};
+  }
+  nav::DrillingPlanParams p;
+  p.start_md_m = d->start_md_m.value_or(std::numeric_limits<double>::quiet_NaN());
+  p.stands = d->stands;
+  p.joints_per_stand = d->joints_per_stand;
+  p.joint_length_m = pl.scenario.pipe.joint_length_m;
+  p.rop_m_per_h = d->rop_m_per_h;
+  p.time_compression = d->time_compression;
+  p.first_stop_s = d->first_stop_s;
+  p.connection_s = d->connection_s;
+  p.string = nav::drilling_vibration(d->vibration);
+  p.string.rpm = d->rpm;
+  p.string.ramp_s = d->ramp_s;
+  try {
+    pl.drilling = std::make_shared<const nav::DrillingPlan>(nav::read_well_path(d->well), p);
+  } catch (const nav::CsvError& e) {
+    fmt::print(stderr, "{}\n", e.what());  // FILE:LINE: what is wrong, what to do
+    throw Exit{2};
+  } catch (const std::invalid_argument& e) {
+    fmt::print(stderr, "ridanet up: {}\n", e.what());
+    throw Exit{2};
+  }
+  const auto& plan = *pl.drilling;
+  // The string as it grows, checked at every length it takes.
+  if (auto r = check_growing_string(pl.scenario, plan.start_md_m(), plan.td_md_m(), o.seed)) {
+    const int stand = r->md_m <= plan.start_md_m()
+                          ? 0
+                          : static_cast<int>(std::ceil(
+                                (r->md_m - plan.start_md_m()) / plan.stand_length_m() - 1e-9));
+    const std::string hop =
+        r->hop < 0
+            ? std::string("the chain")
+            : fmt::format("hop {} (station {} -> {}{}, {:.2f} m)", r->hop, r->hop, r->hop + 1,
+                          r->hop + 1 == r->string.stations() - 1 ? ", the surface" : "",
+                          r->budget.distance_m);
+    fmt::print(stderr,
+               "ridanet up: the string cannot close at md {:.2f} m (stand {} of {}, {} relays "
+               "in the hole): {} does not close: {}; refusing to drill past it (shorten "
+               "chain.spacing_m or drill fewer stands)\n",
+               r->md_m, stand, plan.params().stands, r->string.relays, hop, r->why);
+    throw Exit{2};
+  }
+  // The radio string for the run: the one at TD (its longest; see docs/drilling.md); the
+  // relays that enter the hole while drilling are started then.
+  const auto td = string_at_depth(plan.td_md_m(), pl.scenario.spacing_m);
+  const auto at_start = string_at_depth(plan.start_md_m(), pl.scenario.spacing_m);
+  for (int j = at_start.relays + 1; j <= td.relays; ++j) {
+    Plan::Join jn;
+    jn.station = j;
+    jn.md_m = join_md_m(j, pl.scenario.spacing_m);
+    jn.model_s = time_at_md(plan, jn.md_m);
+    pl.joins.push_back(jn);
+  }
+  // Model limit (docs/drilling.md): the stations keep the TD geometry, so until relay j is
+  // started, relay j - 1 reaches the surface over every hop above it at TD.
+  for (const auto& jn : pl.joins) {
+    double over_m = 0.0;
+    for (std::size_t h = static_cast<std::size_t>(jn.station - 1); h < td.hops_m.size(); ++h)
+      over_m += td.hops_m[h];
+    const auto& sc = pl.scenario;
+    const double margin = sc.radio.tx_power_dbm + 2.0 * sc.radio.antenna_gain_dbi -
+                          relay::hop_path_loss_db(sc, over_m) - sc.extra_loss_db -
+                          sc.radio.sensitivity_dbm;
+    if (margin < 0.0) {
+      fmt::print(stderr,
+                 "ridanet up: until relay {} enters the hole at md {:.2f} m, the string's model "
+                 "(stations fixed at their TD positions, docs/drilling.md) has relay {} reach "
+                 "the surface over {:.1f} m, {:.1f} dB short of closing; use a chain.spacing_m "
+                 "at most half the longest hop that closes\n",
+                 jn.station, jn.md_m, jn.station - 1, over_m, -margin);
+      throw Exit{2};
+    }
+  }
+  pl.scenario = scenario_at_depth(pl.scenario, td);
+  pl.budget = relay::evaluate_chain(pl.scenario, o.seed);
+  pl.duration_s = plan.duration_s();
+  o.alignment_s = d->alignment_s;
+  o.rida_after_s = d->rida_after_s;
+  o.rida_duration_s = d->rida_duration_s;
+  const auto num = [](double v) { return fmt::format("{}", v); };
+  pl.plan_args = {"--well",
+                  std::filesystem::absolute(d->well).string(),
+                  "--start-md",
+                  num(plan.start_md_m()),
+                  "--stands",
+                  std::to_string(p.stands),
+                  "--joints-per-stand",
+                  std::to_string(p.joints_per_stand),
+                  "--joint-length-m",
+                  num(p.joint_length_m),
+                  "--rop-m-per-h",
+                  num(p.rop_m_per_h),
+                  "--time-compression",
+                  num(p.time_compression),
+                  "--first-stop-s",
+                  num(p.first_stop_s),
+                  "--connection-s",
+                  num(p.connection_s),
+                  "--well-toolface-deg",
+                  num(d->toolface_deg)};
+  pl.string_args = {"--rpm",      num(d->rpm),      "--vibration",
+                    d->vibration, "--drill-ramp-s", num(d->ramp_s)};
+  if (!o.quiet)
+    fmt::print(stderr,
+               "ridanet up: drilling {} from md {:.2f} to {:.2f} m: {} stands, {:.1f} s of "
+               "drilling each (x{} compressed), {:.0f} s connections, {:.0f} s in all; {} "
+               "stations at TD\n",
+               d->well, plan.start_md_m(), plan.td_md_m(), p.stands, plan.drill_s(),
+               p.time_compression, p.connection_s, plan.duration_s(), td.stations());
+}
 
 Plan plan_run(UpOptions& o) {
   Plan pl;
@@ -219,6 +379,7 @@ Plan plan_run(UpOptions& o) {
     }
   }
   pl.budget = relay::evaluate_chain(pl.scenario, o.seed);
+  plan_drilling(o, pl);
   if (!pl.budget.connected) {
     for (const auto& h : pl.budget.hops)
       if (!h.closes)
@@ -238,9 +399,20 @@ Plan plan_run(UpOptions& o) {
   return pl;
 }
 
-// Phase 2: every process of the string, and who is who (processes.json) for an operator or a
-// test that wants to kill or restart one.
-void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& group) {
+// Who is who (processes.json), for an operator or a test that wants to kill or restart one.
+void write_processes_json(const Plan& pl, uint32_t run_id, const ProcessGroup& group) {
+  nlohmann::json procs = nlohmann::json::array();
+  for (const auto& c : group.children())
+    procs.push_back(
+        {{"name", c.spec.name}, {"pid", c.pid}, {"argv", c.spec.argv}, {"log", c.spec.log_path}});
+  std::ofstream(pl.dir / "processes.json")
+      << nlohmann::json{{"run_id", run_id}, {"launcher_pid", getpid()}, {"processes", procs}}.dump(
+             2)
+      << "\n";
+}
+
+// Phase 2: every process of the string (but relays that enter the hole later).
+void launch(const UpOptions& o, Plan& pl, uint32_t run_id, ProcessGroup& group) {
   LaunchOptions lo;
   lo.bin_dir = self_dir();
   lo.run_dir = pl.dir.string();
@@ -271,25 +443,32 @@ void launch(const UpOptions& o, const Plan& pl, uint32_t run_id, ProcessGroup& g
   lo.vibration = o.vibration;
   lo.drill_start_s = o.drill_start_s;
   lo.drill_stop_s = o.drill_stop_s;
+  lo.plan_args = pl.plan_args;
+  lo.string_args = pl.string_args;
   if (o.source == "capsule") {
     // A per-run key, 0600 in the run folder: the motor accepts only commands signed with it.
     lo.key_file = (pl.dir / "motor.key").string();
     bha::write_command_key_file(lo.key_file, bha::generate_command_key());
   }
-  for (const auto& c : launch_plan(lo, pl.scenario)) group.start(c);
-  nlohmann::json procs = nlohmann::json::array();
-  for (const auto& c : group.children())
-    procs.push_back(
-        {{"name", c.spec.name}, {"pid", c.pid}, {"argv", c.spec.argv}, {"log", c.spec.log_path}});
-  std::ofstream(pl.dir / "processes.json")
-      << nlohmann::json{{"run_id", run_id}, {"launcher_pid", getpid()}, {"processes", procs}}.dump(
-             2)
-      << "\n";
+  for (const auto& c : launch_plan(lo, pl.scenario)) {
+    // A relay that enters the hole later is started then (one station per process only).
+    auto held = std::find_if(pl.joins.begin(), pl.joins.end(), [&](const Plan::Join& j) {
+      return lo.stations_per_process == 1 && c.name == fmt::format("relay-{}", j.station);
+    });
+    if (held != pl.joins.end()) {
+      held->spec = c;
+      continue;
+    }
+    group.start(c);
+  }
+  std::erase_if(pl.joins, [](const Plan::Join& j) { return j.spec.name.empty(); });
+  write_processes_json(pl, run_id, group);
 }
 
 // Phase 3: until every station hears all its neighbours. Returns the time it took.
 double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessGroup& group,
-                    const std::atomic<bool>& interrupted) {
+                    const std::atomic<bool>& interrupted,
+                    const std::function<std::size_t()>& ready_count) {
   const auto t_launch = steady_clock::now();
   const double timeout_s =
       o.match_timeout_s > 0 ? o.match_timeout_s : 30.0 + 0.2 * static_cast<double>(n);
@@ -297,7 +476,7 @@ double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessG
       t_launch + duration_cast<steady_clock::duration>(duration<double>(timeout_s));
   std::size_t shown = SIZE_MAX;
   while (!interrupted) {
-    const auto k = watch.ready(n);
+    const auto k = ready_count();
     if (k != shown && !o.quiet) {
       fmt::print(stderr, "  matched {}/{} stations\n", k, n);
       shown = k;
@@ -311,12 +490,12 @@ double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessG
                  c.status, c.spec.log_path);
       throw Exit{1};
     }
-    watch.stations.wait_until([&] { return interrupted || watch.ready(n) != shown; },
+    watch.stations.wait_until([&] { return interrupted || ready_count() != shown; },
                               steady_clock::now() + milliseconds(200));
   }
   if (interrupted) throw Exit{130};
   fmt::print(stderr, "ridanet up: only {}/{} stations matched their neighbours within {:.0f} s\n",
-             watch.ready(n), n, timeout_s);
+             ready_count(), n, timeout_s);
   // Discovery among one participant per station grows with their number squared; on 2 cores
   // 400 of them did not always finish (measured: 25 s idle, 208 s, or 368/400 in 300 s).
   if (o.participant == "station" && n > 200)
@@ -390,7 +569,26 @@ void run_up(UpOptions& o) {
   if (!o.quiet)
     fmt::print(stderr, "ridanet up: {} stations in {} processes ({}, source {}), run folder {}\n",
                n, group.children().size(), o.dds, o.source, pl.dir.string());
-  const double startup_s = wait_matched(o, n, watch, group, interrupted);
+  // Stations present at the start, and how many of their neighbours are (a relay that enters
+  // the hole later is heard once it is started).
+  std::vector<bool> present(n, true);
+  for (const auto& j : pl.joins) present[static_cast<std::size_t>(j.station)] = false;
+  const auto station_configs = relay::derive_station_configs(pl.scenario);
+  std::vector<uint32_t> expected(n, 0);
+  for (const auto& cfg : station_configs)
+    for (const auto& nb : cfg.neighbours)
+      if (present[static_cast<std::size_t>(nb.index)])
+        ++expected[static_cast<std::size_t>(cfg.index)];
+  const auto ready_count = [&]() -> std::size_t {
+    if (pl.joins.empty()) return watch.ready(n);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto st = watch.stations.get(static_cast<uint32_t>(i));
+      if (present[i] && st && st->neighbours_heard >= expected[i]) ++k;
+    }
+    return k + (n - static_cast<std::size_t>(std::count(present.begin(), present.end(), true)));
+  };
+  const double startup_s = wait_matched(o, n, watch, group, interrupted, ready_count);
   if (!o.quiet)
     fmt::print(stderr, "ridanet up: all matched after {:.2f} s; running {:.0f} s (model)\n",
                startup_s, pl.duration_s);
@@ -418,6 +616,30 @@ void run_up(UpOptions& o) {
       const auto& c = group.children()[static_cast<std::size_t>(exited)];
       fmt::print(stderr, "ridanet up: {} exited during the run (status {}); see {}\n", c.spec.name,
                  c.status, c.spec.log_path);
+    }
+    // The string grows: a relay enters the hole once the BHA has passed its depth, and joins
+    // the running string by discovery.
+    const double model_now_s = static_cast<double>(clock.now()) * 1e-9;
+    for (auto& jn : pl.joins) {
+      if (!jn.started && model_now_s >= jn.model_s) {
+        group.start(jn.spec);
+        jn.started = true;
+        present[static_cast<std::size_t>(jn.station)] = true;
+        jn.started_model_s = model_now_s;
+        write_processes_json(pl, run_id, group);
+        if (!o.quiet)
+          fmt::print(stderr, "ridanet up: md {:.1f} m at {:.1f} s: relay {} enters the hole\n",
+                     jn.md_m, model_now_s, jn.station);
+      }
+      if (jn.started && !jn.heard_model_s) {
+        // Joined: it hears every neighbour that is in the hole now.
+        uint32_t in_hole = 0;
+        for (const auto& nb : station_configs[static_cast<std::size_t>(jn.station)].neighbours)
+          if (present[static_cast<std::size_t>(nb.index)]) ++in_hole;
+        if (const auto st = watch.stations.get(static_cast<uint32_t>(jn.station));
+            st && st->neighbours_heard >= std::max<uint32_t>(1, in_hole))
+          jn.heard_model_s = model_now_s;
+      }
     }
     const auto progress = watch.decided_progress(n);
     if (progress.finished == n) {
@@ -522,6 +744,27 @@ void run_up(UpOptions& o) {
   // CPU from launch (start-up included) over the run's wall time; RSS at the stop.
   j["process_usage"] = usage;
   if (capsule) add_capsule_blocks(j, watch, pl.dir);
+  if (pl.drilling) {
+    nlohmann::json joins = nlohmann::json::array();
+    int joined = 0;
+    for (const auto& jn : pl.joins) {
+      nlohmann::json e = {
+          {"station", jn.station},
+          {"md_m", jn.md_m},
+          {"planned_s", jn.model_s},
+          {"started", jn.started},
+          {"started_s", jn.started ? nlohmann::json(jn.started_model_s) : nullptr},
+          {"heard_neighbours_s", jn.heard_model_s ? nlohmann::json(*jn.heard_model_s) : nullptr}};
+      for (const auto& v : stations)
+        if (static_cast<int>(v.stats.station_id) == jn.station) e["forwarded"] = v.stats.forwarded;
+      for (const auto& v : stations)
+        if (static_cast<int>(v.stats.station_id) == jn.station - 1)
+          e["next_hop_of_station_below"] = v.stats.next_hop;
+      if (jn.heard_model_s) ++joined;
+      joins.push_back(e);
+    }
+    j["drilling"] = drilling_summary(*pl.drilling, pl.scenario.spacing_m, pl.dir, joins, joined);
+  }
   const std::string summary_path =
       o.summary.empty() ? (pl.dir / "summary.json").string() : o.summary;
   write_summary(o, pl.dir, j);
@@ -631,6 +874,13 @@ void add_up_command(CLI::App& app) {
       "Planned well path CSV (md_m, inc_deg, azi_deg) for the monitor's trajectory view");
   cmd->add_option("--record", o.record,
                   "Record every topic of the run into this MCAP file (see ridanet record)");
+  cmd->add_option("--well", o.well,
+                  "Drill this well path (CSV md_m, inc_deg, azi_deg[, tvd_m, north_m, east_m]) on "
+                  "the scenario's [drilling] schedule (deploy/scenarios/drilling.toml)");
+  cmd->add_option("--stands", o.stands, "Drilling: stands of three joints to drill")
+      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--start-md", o.start_md_m,
+                  "Drilling: start md (default: the well's first station)");
   cmd->callback([] { run_up(o); });
 }
 

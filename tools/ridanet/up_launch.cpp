@@ -82,6 +82,10 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
       capsule.argv.insert(capsule.argv.end(),
                           {"--drill-stop-s", fmt::format("{}", o.drill_stop_s)});
   }
+  if (!o.plan_args.empty()) {
+    capsule.argv.insert(capsule.argv.end(), o.plan_args.begin(), o.plan_args.end());
+    capsule.argv.insert(capsule.argv.end(), o.string_args.begin(), o.string_args.end());
+  }
   ChildSpec navigator{"navigator", common("ridanet-navigator", proc + 2), log("navigator")};
   navigator.argv.insert(
       navigator.argv.end(),
@@ -89,6 +93,7 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
        "--rida-after-s", fmt::format("{}", o.rida_after_s), "--rida-duration-s",
        fmt::format("{}", o.rida_duration_s)});
   if (o.no_rotation) navigator.argv.emplace_back("--no-rotation");
+  navigator.argv.insert(navigator.argv.end(), o.plan_args.begin(), o.plan_args.end());
   out.push_back(std::move(motor));
   out.push_back(std::move(capsule));
   out.push_back(std::move(navigator));

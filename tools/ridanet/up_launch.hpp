@@ -44,6 +44,10 @@ struct LaunchOptions {
   std::string vibration = "mild";
   double drill_start_s = 0.0;
   double drill_stop_s = 0.0;  // 0: the capsule's default
+  // Drilling a well: the plan's flags (kit/drilling_plan_options.hpp) for the capsule and the
+  // navigator, and the string's rotation and vibration for the capsule.
+  std::vector<std::string> plan_args;
+  std::vector<std::string> string_args;
 };
 
 // The vendor of the process with this index: alternating for mixed.
