@@ -215,6 +215,52 @@ TEST(SweepRowFromSummary, ReadsTheUpSummaryKeys) {
   }
 }
 
+// `ridanet up --source capsule`: the navigation columns from the nav and verify blocks (the
+// drilling block's worst survey first), written only when a run has them, read back exactly.
+TEST(SweepCapsule, NavigationColumnsFromTheSummaryRoundTrip) {
+  auto j = nlohmann::json::parse(R"({
+    "sent": 300, "delivered": 297, "missing": 3, "goodput_bps": 1700.0,
+    "latency_ms": {"p50": 40.0, "p99": 90.0},
+    "nav": {"final_azimuth_error_deg": -2.5, "final_azimuth_sigma_deg": 1.9},
+    "verify": {"capsule_samples": 400, "missing": 4, "backfilled": 10}})");
+  const auto r = row_from_summary("164.52", 0, j);
+  ASSERT_TRUE(r.has_nav);
+  EXPECT_DOUBLE_EQ(r.azimuth_error_deg, 2.5);  // absolute
+  EXPECT_DOUBLE_EQ(r.azimuth_sigma_deg, 1.9);
+  EXPECT_DOUBLE_EQ(r.samples_lost_pct, 1.0);  // 4 of the 400 logged
+  EXPECT_DOUBLE_EQ(r.backfilled_pct, 2.5);
+  j["drilling"] = nlohmann::json::parse(
+      R"({"max_azi_error_deg": 4.0, "surveys": [{"azi_sigma_deg": 3.0}, {"azi_sigma_deg": 2.0}]})");
+  const auto d = row_from_summary("164.52", 0, j);
+  EXPECT_DOUBLE_EQ(d.azimuth_error_deg, 4.0);
+  EXPECT_DOUBLE_EQ(d.azimuth_sigma_deg, 2.0);  // the last survey's
+  EXPECT_FALSE(row_from_summary("1", 0, nlohmann::json::parse(R"({"sent": 1, "delivered": 1,
+    "missing": 0, "goodput_bps": 1.0, "latency_ms": {"p50": 1.0, "p99": 1.0}})"))
+                   .has_nav);
+  const auto agg = aggregate_seed_rows("164.52", {r, d});
+  EXPECT_DOUBLE_EQ(agg.azimuth_error_deg, 3.25);  // median of 2.5 and 4
+  EXPECT_DOUBLE_EQ(agg.azimuth_error_min_deg, 2.5);
+  EXPECT_DOUBLE_EQ(agg.azimuth_error_max_deg, 4.0);
+  SweepRow failed;
+  failed.value = "400";
+  failed.exit_code = 2;
+  const auto csv = sweep_csv("spacing", {agg, failed});
+  EXPECT_NE(csv.find(",azimuth_error_deg,azimuth_sigma_deg,samples_lost_pct,backfilled_pct,"),
+            std::string::npos);
+  const auto back = parse_sweep_csv(csv);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_TRUE(back[0].has_nav);
+  EXPECT_EQ(back[0].azimuth_error_deg, agg.azimuth_error_deg);
+  EXPECT_EQ(back[0].backfilled_pct, agg.backfilled_pct);
+  EXPECT_EQ(back[0].azimuth_error_max_deg, 4.0);
+  EXPECT_FALSE(back[1].ok);
+  const auto svg = sweep_svg("spacing", {agg, failed});
+  EXPECT_NE(svg.find("id=\"azimuth-error\""), std::string::npos);
+  EXPECT_EQ(sweep_svg("spacing", {ok_row("3", 1000, 990, 0.5, 12345.5, 10.5, 20.25, 42)})
+                .find("azimuth-error"),
+            std::string::npos);
+}
+
 TEST(NiceAxis, TicksAreRoundStepsCoveringTheData) {
   for (auto [lo, hi] : std::vector<std::pair<double, double>>{
            {0.0, 27.0}, {0.0, 0.2}, {1.0, 6.0}, {30.0, 45.0}, {0.0, 0.0}, {5.0, 5.0}}) {

@@ -1,6 +1,8 @@
 // ridanet sweep: runs `ridanet up ... --summary DIR/run-<i>.json` once per value of one
 // variable (N times with --seeds N: seeds 1..N), one after the other, and writes DIR/sweep.csv
-// and DIR/sweep.svg (goodput and loss against the variable: medians, with min..max over seeds).
+// and DIR/sweep.svg (goodput and loss against the variable: medians, with min..max over seeds;
+// with `--source capsule`, also the azimuth error and its sigma, samples lost and backfilled:
+// tools/ridanet/sweep_plot.hpp).
 // Every value is a row: a value whose runs all failed is recorded with its exit code.
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -250,6 +252,12 @@ void run(const SweepOptions& o) {
                      static_cast<unsigned long long>(row.delivered), row.loss_pct,
                      row.goodput_bps / 1000.0, row.latency_p50_ms, row.latency_p99_ms,
                      static_cast<unsigned long long>(row.retries), row.late_pct);
+      if (row.ok && row.has_nav)
+        std::fprintf(stderr,
+                     "      azimuth error %.3f deg (1 sigma %.3f), samples lost %.2f %%, "
+                     "backfilled %.2f %%\n",
+                     row.azimuth_error_deg, row.azimuth_sigma_deg, row.samples_lost_pct,
+                     row.backfilled_pct);
       else if (rc != 0)
         std::fprintf(stderr, "  FAILED: exit code %d (see %s)\n", rc, log.c_str());
       runs.push_back(row);

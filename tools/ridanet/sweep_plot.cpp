@@ -21,6 +21,10 @@ constexpr const char* kCsvFieldsV1 =
 constexpr const char* kCsvFields =
     "status,exit_code,sent,delivered,loss_pct,goodput_bps,latency_p50_ms,latency_p99_ms,retries,"
     "late_pct,seeds,goodput_min_bps,goodput_max_bps,loss_min_pct,loss_max_pct";
+constexpr const char* kCsvNavFields =
+    "azimuth_error_deg,azimuth_sigma_deg,samples_lost_pct,backfilled_pct,azimuth_error_min_deg,"
+    "azimuth_error_max_deg";
+constexpr std::size_t kCsvNavFieldCount = 6;
 
 double median_of(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -28,6 +32,8 @@ double median_of(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The azimuth panel under the main plot (with navigation): its data area.
+constexpr double kNavPanel = 230, kNavTop = 470, kNavBottom = 620;
 // Plot geometry (pixels): the data area and the whole picture.
 constexpr double kWidth = 760, kHeight = 440;
 constexpr double kLeft = 90, kRight = 670, kTop = 60, kBottom = 350;
@@ -111,17 +117,54 @@ SweepRow row_from_summary(const std::string& value, int exit_code, const nlohman
     r.late_pct = 100.0 * summary["fidelity"]["late_share"].get<double>();
   r.goodput_min_bps = r.goodput_max_bps = r.goodput_bps;
   r.loss_min_pct = r.loss_max_pct = r.loss_pct;
+  // The capsule source: navigation scored against the truth, accounting against the log.
+  const auto object = [&](const char* k) -> const nlohmann::json* {
+    return summary.contains(k) && summary[k].is_object() ? &summary[k] : nullptr;
+  };
+  const auto* nav = object("nav");
+  const auto* verify = object("verify");
+  const auto* drilling = object("drilling");
+  std::optional<double> error, sigma;
+  if (drilling && drilling->contains("max_azi_error_deg") &&
+      (*drilling)["max_azi_error_deg"].is_number() && (*drilling)["surveys"].is_array() &&
+      !(*drilling)["surveys"].empty()) {
+    error = (*drilling)["max_azi_error_deg"].get<double>();
+    sigma = (*drilling)["surveys"].back().at("azi_sigma_deg").get<double>();
+  } else if (nav && nav->contains("final_azimuth_error_deg") &&
+             (*nav)["final_azimuth_error_deg"].is_number()) {
+    error = std::abs((*nav)["final_azimuth_error_deg"].get<double>());
+    sigma = need(*nav, "final_azimuth_sigma_deg", where + " nav").get<double>();
+  }
+  if (error && verify) {
+    const auto logged = need(*verify, "capsule_samples", where + " verify").get<uint64_t>();
+    if (logged > 0) {
+      r.has_nav = true;
+      r.azimuth_error_deg = r.azimuth_error_min_deg = r.azimuth_error_max_deg = *error;
+      r.azimuth_sigma_deg = *sigma;
+      const double n = static_cast<double>(logged);
+      r.samples_lost_pct =
+          100.0 * static_cast<double>(need(*verify, "missing", where).get<uint64_t>()) / n;
+      r.backfilled_pct =
+          100.0 * static_cast<double>(need(*verify, "backfilled", where).get<uint64_t>()) / n;
+    }
+  }
   return r;
 }
 
 SweepRow aggregate_seed_rows(const std::string& value, const std::vector<SweepRow>& runs) {
   SweepRow out;
   out.value = value;
-  std::vector<double> g, l, p50, p99, late;
+  std::vector<double> g, l, p50, p99, late, az, azs, lost, back;
   for (const auto& r : runs) {
     if (!r.ok) {
       if (out.exit_code == 0) out.exit_code = r.exit_code;
       continue;
+    }
+    if (r.has_nav) {
+      az.push_back(r.azimuth_error_deg);
+      azs.push_back(r.azimuth_sigma_deg);
+      lost.push_back(r.samples_lost_pct);
+      back.push_back(r.backfilled_pct);
     }
     g.push_back(r.goodput_bps);
     l.push_back(r.loss_pct);
@@ -150,6 +193,15 @@ SweepRow aggregate_seed_rows(const std::string& value, const std::vector<SweepRo
   out.goodput_max_bps = *std::max_element(g.begin(), g.end());
   out.loss_min_pct = *std::min_element(l.begin(), l.end());
   out.loss_max_pct = *std::max_element(l.begin(), l.end());
+  if (!az.empty()) {
+    out.has_nav = true;
+    out.azimuth_error_deg = median_of(az);
+    out.azimuth_sigma_deg = median_of(azs);
+    out.samples_lost_pct = median_of(lost);
+    out.backfilled_pct = median_of(back);
+    out.azimuth_error_min_deg = *std::min_element(az.begin(), az.end());
+    out.azimuth_error_max_deg = *std::max_element(az.begin(), az.end());
+  }
   return out;
 }
 
@@ -159,18 +211,28 @@ std::string sweep_csv(const std::string& variable, const std::vector<SweepRow>& 
         fmt::format("sweep CSV: variable name `{}` contains a comma, quote "
                     "or newline",
                     variable));
-  std::string out = variable + "," + kCsvFields + "\n";
+  const bool nav =
+      std::any_of(rows.begin(), rows.end(), [](const SweepRow& r) { return r.has_nav; });
+  std::string out =
+      variable + "," + kCsvFields + (nav ? std::string(",") + kCsvNavFields : "") + "\n";
   for (const auto& r : rows) {
     if (r.value.find_first_of(",\"\n\r") != std::string::npos)
       throw std::runtime_error(
           fmt::format("sweep CSV: value `{}` contains a comma, quote or newline", r.value));
+    const std::string nav_fields =
+        !nav                ? ""
+        : r.ok && r.has_nav ? fmt::format(",{},{},{},{},{},{}", r.azimuth_error_deg,
+                                          r.azimuth_sigma_deg, r.samples_lost_pct, r.backfilled_pct,
+                                          r.azimuth_error_min_deg, r.azimuth_error_max_deg)
+                            : std::string(kCsvNavFieldCount, ',');
     if (r.ok)
-      out += fmt::format("{},ok,{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.value, r.exit_code,
-                         r.sent, r.delivered, r.loss_pct, r.goodput_bps, r.latency_p50_ms,
-                         r.latency_p99_ms, r.retries, r.late_pct, r.seeds, r.goodput_min_bps,
-                         r.goodput_max_bps, r.loss_min_pct, r.loss_max_pct);
+      out +=
+          fmt::format("{},ok,{},{},{},{},{},{},{},{},{},{},{},{},{},{}{}\n", r.value, r.exit_code,
+                      r.sent, r.delivered, r.loss_pct, r.goodput_bps, r.latency_p50_ms,
+                      r.latency_p99_ms, r.retries, r.late_pct, r.seeds, r.goodput_min_bps,
+                      r.goodput_max_bps, r.loss_min_pct, r.loss_max_pct, nav_fields);
     else
-      out += fmt::format("{},failed,{},,,,,,,,,,,,,\n", r.value, r.exit_code);
+      out += fmt::format("{},failed,{},,,,,,,,,,,,,{}\n", r.value, r.exit_code, nav_fields);
   }
   return out;
 }
@@ -186,7 +248,11 @@ std::vector<SweepRow> parse_sweep_csv(const std::string& text, std::string* vari
                   std::equal(expected.begin(), expected.end(), header.begin() + 1);
   const bool v1 = header.size() == expected_v1.size() + 1 &&
                   std::equal(expected_v1.begin(), expected_v1.end(), header.begin() + 1);
-  if (!v1 && !v2)
+  auto expected_v3 = expected;
+  for (const auto& f : split(kCsvNavFields, ',')) expected_v3.push_back(f);
+  const bool v3 = header.size() == expected_v3.size() + 1 &&
+                  std::equal(expected_v3.begin(), expected_v3.end(), header.begin() + 1);
+  if (!v1 && !v2 && !v3)
     throw std::runtime_error(
         fmt::format("sweep CSV line 1: header `{}` is not `<variable>,{}`", line, kCsvFields));
   if (variable) *variable = header[0];
@@ -236,7 +302,16 @@ std::vector<SweepRow> parse_sweep_csv(const std::string& text, std::string* vari
       r.latency_p99_ms = num(8);
       r.retries = count(9);
       r.late_pct = num(10);
-      if (v2) {
+      if (v3 && !f[16].empty()) {
+        r.has_nav = true;
+        r.azimuth_error_deg = num(16);
+        r.azimuth_sigma_deg = num(17);
+        r.samples_lost_pct = num(18);
+        r.backfilled_pct = num(19);
+        r.azimuth_error_min_deg = num(20);
+        r.azimuth_error_max_deg = num(21);
+      }
+      if (v2 || v3) {
         r.seeds = static_cast<int>(count(11));
         r.goodput_min_bps = num(12);
         r.goodput_max_bps = num(13);
@@ -274,6 +349,58 @@ LinearAxis nice_axis(double data_min, double data_max, double px_lo, double px_h
   const auto n = static_cast<int>(std::lround(last - first));
   for (int i = 0; i <= n; ++i) a.ticks.push_back((first + i) * step);
   return a;
+}
+
+// Azimuth error (median, min..max over seeds) and its 1 sigma, rows in `order` at x_px.
+std::string azimuth_panel(const std::vector<SweepRow>& rows, const std::vector<std::size_t>& order,
+                          const std::vector<double>& x_px) {
+  double top = 0.0;
+  for (std::size_t i : order)
+    if (rows[i].has_nav)
+      top = std::max({top, rows[i].azimuth_error_max_deg, rows[i].azimuth_sigma_deg});
+  const auto ay = nice_axis(0.0, std::max(top, 0.1), kNavBottom, kNavTop);
+  std::string out = fmt::format(
+      "<rect x=\"{0}\" y=\"{1}\" width=\"{2}\" height=\"{3}\" fill=\"none\" stroke=\"#000\"/>\n"
+      "<text x=\"22\" y=\"{4}\" text-anchor=\"middle\" transform=\"rotate(-90 22 {4})\" "
+      "fill=\"#2ca02c\">azimuth (deg)</text>\n",
+      kLeft, kNavTop, kRight - kLeft, kNavBottom - kNavTop, (kNavTop + kNavBottom) / 2);
+  for (double t : ay.ticks)
+    out += fmt::format(
+        "<line x1=\"{0}\" y1=\"{1:.2f}\" x2=\"{2}\" y2=\"{1:.2f}\" stroke=\"#000\"/>\n"
+        "<line x1=\"{2}\" y1=\"{1:.2f}\" x2=\"{3}\" y2=\"{1:.2f}\" stroke=\"#ddd\"/>\n"
+        "<text class=\"tick-azimuth\" x=\"{4}\" y=\"{1:.2f}\" text-anchor=\"end\" "
+        "dominant-baseline=\"middle\">{5}</text>\n",
+        kLeft - 5, ay.to_px(t), kLeft, kRight, kLeft - 8, tick_text(t));
+  std::string err_pts, sig_pts;
+  for (std::size_t i : order) {
+    if (!rows[i].has_nav) continue;
+    const double x = x_px[i], y = ay.to_px(rows[i].azimuth_error_deg);
+    err_pts += fmt::format("{}{:.2f},{:.2f}", err_pts.empty() ? "" : " ", x, y);
+    sig_pts += fmt::format("{}{:.2f},{:.2f}", sig_pts.empty() ? "" : " ", x,
+                           ay.to_px(rows[i].azimuth_sigma_deg));
+    out += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"3.5\" fill=\"#2ca02c\"/>\n", x, y);
+    if (rows[i].azimuth_error_max_deg > rows[i].azimuth_error_min_deg)
+      out += fmt::format(
+          "<g class=\"spread-azimuth\" stroke=\"#2ca02c\" stroke-width=\"1.5\"><line "
+          "x1=\"{0:.2f}\" y1=\"{1:.2f}\" x2=\"{0:.2f}\" y2=\"{2:.2f}\"/><line x1=\"{3:.2f}\" "
+          "y1=\"{1:.2f}\" x2=\"{4:.2f}\" y2=\"{1:.2f}\"/><line x1=\"{3:.2f}\" y1=\"{2:.2f}\" "
+          "x2=\"{4:.2f}\" y2=\"{2:.2f}\"/></g>\n",
+          x, ay.to_px(rows[i].azimuth_error_min_deg), ay.to_px(rows[i].azimuth_error_max_deg),
+          x - 4, x + 4);
+  }
+  out += fmt::format(
+      "<polyline id=\"azimuth-error\" points=\"{}\" fill=\"none\" stroke=\"#2ca02c\" "
+      "stroke-width=\"2\"/>\n<polyline id=\"azimuth-sigma\" points=\"{}\" fill=\"none\" "
+      "stroke=\"#9467bd\" stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>\n",
+      err_pts, sig_pts);
+  out += fmt::format(
+      "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"#2ca02c\" stroke-width=\"2\"/>\n"
+      "<text x=\"{3}\" y=\"{4}\">|azimuth error|</text>\n"
+      "<line x1=\"{5}\" y1=\"{1}\" x2=\"{6}\" y2=\"{1}\" stroke=\"#9467bd\" "
+      "stroke-width=\"1.5\" stroke-dasharray=\"4 3\"/>\n<text x=\"{7}\" y=\"{4}\">1 sigma</text>\n",
+      kRight - 250, kNavTop - 10, kRight - 220, kRight - 214, kNavTop - 6, kRight - 90, kRight - 60,
+      kRight - 54);
+  return out;
 }
 
 std::string sweep_svg(const std::string& variable, const std::vector<SweepRow>& rows) {
@@ -373,6 +500,8 @@ std::string sweep_svg(const std::string& variable, const std::vector<SweepRow>& 
         "dominant-baseline=\"middle\">{4}</text>\n",
         kRight, ly.to_px(t), kRight + 5, kRight + 8, tick_text(t));
 
+  const bool nav =
+      std::any_of(rows.begin(), rows.end(), [](const SweepRow& r) { return r.ok && r.has_nav; });
   std::string svg = fmt::format(
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"{0}\" height=\"{1}\" "
@@ -381,7 +510,7 @@ std::string sweep_svg(const std::string& variable, const std::vector<SweepRow>& 
       "<rect x=\"0\" y=\"0\" width=\"{0}\" height=\"{1}\" fill=\"#fff\"/>\n"
       "<text x=\"{3}\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">ridanet sweep: goodput "
       "and loss against {2}</text>\n",
-      kWidth, kHeight, xml_escape(variable), (kLeft + kRight) / 2);
+      kWidth, kHeight + (nav ? kNavPanel : 0.0), xml_escape(variable), (kLeft + kRight) / 2);
   svg += y_ticks;
   svg += x_ticks;
   svg += fmt::format(
@@ -414,6 +543,7 @@ std::string sweep_svg(const std::string& variable, const std::vector<SweepRow>& 
       "<line x1=\"{3}\" y1=\"44\" x2=\"{4}\" y2=\"44\" stroke=\"#d62728\" stroke-width=\"2\" "
       "stroke-dasharray=\"6 4\"/>\n<text x=\"{5}\" y=\"48\">loss</text>\n",
       kRight - 190, kRight - 160, kRight - 154, kRight - 90, kRight - 60, kRight - 54);
+  if (nav) svg += azimuth_panel(rows, order, x_px);
   svg += "</svg>\n";
   return svg;
 }

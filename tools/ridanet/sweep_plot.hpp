@@ -32,6 +32,18 @@ struct SweepRow {
   double goodput_max_bps = 0.0;
   double loss_min_pct = 0.0;
   double loss_max_pct = 0.0;
+  // `ridanet up --source capsule`: the navigation the chain delivered. Azimuth error (absolute)
+  // and its 1 sigma: the drilling block's worst survey when the run drilled a well
+  // (max_azi_error_deg, the last survey's sigma), else the navigator's final state; samples the
+  // surface never got and samples that came by backfill, % of the capsule's log (`verify`).
+  // Medians over seeds; the azimuth error's extremes too.
+  bool has_nav = false;
+  double azimuth_error_deg = 0.0;
+  double azimuth_sigma_deg = 0.0;
+  double samples_lost_pct = 0.0;
+  double backfilled_pct = 0.0;
+  double azimuth_error_min_deg = 0.0;
+  double azimuth_error_max_deg = 0.0;
 };
 
 // One row for a value run with several seeds: medians of goodput, loss, latencies and late
@@ -46,7 +58,9 @@ SweepRow row_from_summary(const std::string& value, int exit_code, const nlohman
 
 // CSV, header first: `<variable>,status,exit_code,sent,delivered,loss_pct,goodput_bps,
 // latency_p50_ms,latency_p99_ms,retries,late_pct,seeds,goodput_min_bps,goodput_max_bps,
-// loss_min_pct,loss_max_pct`; status is `ok` or `failed` (numbers left empty). The reader also
+// loss_min_pct,loss_max_pct`, and when any run has navigation (`--source capsule`)
+// `,azimuth_error_deg,azimuth_sigma_deg,samples_lost_pct,backfilled_pct,azimuth_error_min_deg,
+// azimuth_error_max_deg`; status is `ok` or `failed` (numbers left empty). The reader also
 // accepts files from before the seed columns (they read as one seed).
 std::string sweep_csv(const std::string& variable, const std::vector<SweepRow>& rows);
 // Reads what sweep_csv wrote; throws std::runtime_error naming the line and field.
@@ -68,6 +82,8 @@ LinearAxis nice_axis(double data_min, double data_max, double px_lo, double px_h
 // (class="spread-goodput" / "spread-loss") span min..max; failed runs are marked on the x axis
 // with their exit code.
 // Tick labels carry class="tick-x", "tick-goodput", "tick-loss" so a reader can recover the axes.
+// With navigation in any row, a second panel below: azimuth error (median, min..max over seeds)
+// and its 1 sigma against the same x.
 std::string sweep_svg(const std::string& variable, const std::vector<SweepRow>& rows);
 
 }  // namespace ridanet::cli
