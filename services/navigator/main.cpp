@@ -15,6 +15,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "bha/command_auth.hpp"
 #include "bha/imu_flags.hpp"
@@ -231,6 +232,7 @@ int run(const Options& o, kit::ServiceRun& svc) {
   const auto plan =
       kit::make_drilling_plan(o.plan, no_string, o.lat_deg * kDeg, o.lon_deg * kDeg, o.height_m);
   std::vector<nav::SurveyStation> surveyed;
+  std::set<int> rida_stands;  // connections (plan stands) that had their R-IDA
   nlohmann::json surveys_json = nlohmann::json::array();
   std::ofstream csv(dir / "navigator-input.csv");
   nav::write_increment_csv_header(csv);
@@ -304,7 +306,26 @@ int run(const Options& o, kit::ServiceRun& svc) {
       const auto step = navigator.push(row->sample);
       cost_us.push_back(static_cast<double>(kit::monotonic_ns() - t0) * 1e-3);
       if (step.survey) publish_survey(*step.survey);
-      if (step.rotation) {
+      // With the rig's schedule (the plan), one R-IDA per connection, and only one that ends
+      // before drilling resumes: a stop split in two (a transient in the data) must not spin
+      // the motor on top of the string's rotation, which clips the gyros (docs/drilling.md).
+      std::optional<std::string> held;
+      if (step.rotation && plan) {
+        const double now_s = static_cast<double>(row->sample.time_ns) * 1e-9;
+        const auto here = plan->point_at(now_s);
+        const auto after = plan->point_at(now_s + step.rotation->duration_s);
+        if (here.phase != nav::DrillingPhase::kStop || after.phase != nav::DrillingPhase::kStop ||
+            after.stand != here.stand)
+          held = "drilling resumes before the rotation would end";
+        else if (rida_stands.count(here.stand) != 0)
+          held = "this connection had its rotation";
+        else
+          rida_stands.insert(here.stand);
+        if (held)
+          fmt::print(stderr, "navigator: stop {}: no R-IDA command: {} (the rig's schedule)\n",
+                     step.rotation->stop_index, *held);
+      }
+      if (step.rotation && !held) {
         MotorCommand c;
         c.motor_id = o.motor_id;
         // Strictly increasing within the run, also across a navigator restart.

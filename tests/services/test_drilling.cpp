@@ -169,6 +169,7 @@ TEST(DrillingRefusals, AStringThatOutgrowsItsLinkBudgetIsRefusedAtTheDepthAndHop
 struct BadWell {
   std::string name, text, what;
   int line;
+  friend void PrintTo(const BadWell& b, std::ostream* os) { *os << b.name; }
 };
 
 class DrillingBadWell : public ::testing::TestWithParam<BadWell> {};

@@ -66,7 +66,14 @@ nlohmann::json drilling_summary(const nav::DrillingPlan& plan, double spacing_m,
   for (const auto& s : nav["survey_stations"]) {
     nav::SurveyedStation st;
     st.md_m = s.at("md_m").get<double>();
-    if (!surveyed.empty() && !(st.md_m > surveyed.back().md_m)) continue;  // one per depth
+    // One survey per depth: a stop split in two gives two; the later one stands, as in the
+    // navigator's own minimum-curvature chain.
+    if (!surveyed.empty() && !(st.md_m > surveyed.back().md_m)) {
+      surveyed.pop_back();
+      truth.pop_back();
+      j["surveys"].erase(j["surveys"].size() - 1);
+      j["truth"].erase(j["truth"].size() - 1);
+    }
     st.inc_rad = s.at("inc_rad").get<double>();
     st.azi_rad = s.at("azi_rad").get<double>();
     st.inc_sigma_rad = s.at("sigma_inc_rad").get<double>();
@@ -82,11 +89,6 @@ nlohmann::json drilling_summary(const nav::DrillingPlan& plan, double spacing_m,
     sj["inc_error_deg"] = inc_err;
     sj["azi_error_deg"] = azi_err;
     sj["rotated"] = s.value("rotated", false);
-    max_inc = std::max(max_inc, std::abs(inc_err));
-    if (t.station.inc_rad >= kAzimuthDefinedInclination_deg * kDeg) {
-      max_azi = std::max(max_azi, std::abs(azi_err));
-      any_azi = true;
-    }
     j["surveys"].push_back(sj);
     j["truth"].push_back(station_json(st.md_m, t.station.inc_rad, t.station.azi_rad, 0.0, 0.0,
                                       t.tvd_m, t.north_m, t.east_m));
@@ -94,6 +96,13 @@ nlohmann::json drilling_summary(const nav::DrillingPlan& plan, double spacing_m,
     truth.push_back(t);
   }
   if (surveyed.empty()) return j;
+  for (std::size_t k = 0; k < surveyed.size(); ++k) {
+    max_inc = std::max(max_inc, std::abs(j["surveys"][k]["inc_error_deg"].get<double>()));
+    if (truth[k].station.inc_rad >= kAzimuthDefinedInclination_deg * kDeg) {
+      max_azi = std::max(max_azi, std::abs(j["surveys"][k]["azi_error_deg"].get<double>()));
+      any_azi = true;
+    }
+  }
   const auto& a = surveyed.back();
   const auto& b = truth.back();
   j["position_error_at_td_m"] = std::sqrt((a.tvd_m - b.tvd_m) * (a.tvd_m - b.tvd_m) +
