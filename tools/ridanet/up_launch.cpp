@@ -109,6 +109,10 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
       capsule.argv.insert(capsule.argv.end(),
                           {"--drill-stop-s", fmt::format("{}", o.drill_stop_s)});
   }
+  if (!o.plan_args.empty()) {
+    capsule.argv.insert(capsule.argv.end(), o.plan_args.begin(), o.plan_args.end());
+    capsule.argv.insert(capsule.argv.end(), o.string_args.begin(), o.string_args.end());
+  }
   ChildSpec navigator{
       "navigator", common("ridanet-navigator", proc + 2), log("navigator"), {}, false};
   navigator.argv.insert(
@@ -119,6 +123,7 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
   if (o.no_rotation) navigator.argv.emplace_back("--no-rotation");
   navigator.argv.insert(navigator.argv.end(),
                         {"--aiding", o.nav_aiding, "--mag-reference", o.mag_reference});
+  navigator.argv.insert(navigator.argv.end(), o.plan_args.begin(), o.plan_args.end());
   place(motor, 0);
   place(capsule, 0);
   place(navigator, blocks.size() - 1);

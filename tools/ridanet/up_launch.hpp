@@ -58,6 +58,10 @@ struct LaunchOptions {
   std::string ip_path = "ip";
   // --secure: the run's DDS Security folder; every process gets the identity of its name.
   std::string security_dir;
+  // Drilling a well: the plan's flags (kit/drilling_plan_options.hpp) for the capsule and the
+  // navigator, and the string's rotation and vibration for the capsule.
+  std::vector<std::string> plan_args;
+  std::vector<std::string> string_args;
 };
 
 // The vendor of the process with this index: alternating for mixed.
