@@ -414,8 +414,8 @@ TEST(Replay, RefusesBytesThatAreNotTheType) {
     const auto ch =
         w.add_channel(sid, "air.1/air", "cdr", {{"dds_topic", "air"}, {"partition", "air.1"}});
     // Body: ids, times, power, channel, psdu (length at 32), then the promise fields (four
-    // u64, 8-aligned).
-    const std::size_t body = (36 + psdu_len + 7) / 8 * 8 + 32;
+    // u64, 8-aligned) and the sender's firmware (one octet).
+    const std::size_t body = (36 + psdu_len + 7) / 8 * 8 + 32 + 1;
     std::vector<uint8_t> d(4 + body, 0);
     d[1] = 0x01;                                 // XCDR1 little-endian
     d[4 + 32] = static_cast<uint8_t>(psdu_len);  // psdu length (body offset 32)
