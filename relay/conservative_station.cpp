@@ -31,8 +31,12 @@ class ConservativeStation::CheckingSink final : public StationSink {
   CheckingSink(ConservativeStation& self, StationSink& out) : self_(self), out_(out) {}
   void transmit(const AirFrame& frame) override {
     ++self_.c_.frames_sent;
-    if (self_.published_ && frame.start_ns < self_.published_->promise.any_ns)
-      ++self_.c_.promise_violations;
+    if (self_.published_ && frame.start_ns < self_.published_->promise.any_ns) {
+      if (self_.c_.promise_violations++ == 0) {
+        self_.c_.first_violation_start_ns = frame.start_ns;
+        self_.c_.first_violation_promise_ns = self_.published_->promise.any_ns;
+      }
+    }
     out_.transmit(frame);
   }
   void deliver(Direction d, std::span<const std::uint8_t> payload, TimeNs arrival_ns) override {
@@ -80,7 +84,8 @@ void ConservativeStation::set_present(int neighbour, bool present, TimeNs now_ns
   v.present = present;
   // The engine's view is kept apart: a restarted neighbour's first promise may come before
   // its liveliness does (Fast DDS), and only the latter brings its routes back.
-  if (v.engine_alive != present && started_) {
+  // Before the first step only a neighbour marked absent at the start can come alive here.
+  if (v.engine_alive != present && (started_ || present)) {
     if (!present) {
       // Dead from its last promise on; the route table hears of it a lease later.
       const TimeNs last = v.last.promise.any_ns == kNever ? decided_ns_ + 1 : v.last.promise.any_ns;
@@ -103,6 +108,13 @@ void ConservativeStation::set_present(int neighbour, bool present, TimeNs now_ns
   // Should it come back (a restarted station), it counts from its first promise on.
   v.last.promise = {decided_ns_ + 1, decided_ns_ + 1, decided_ns_ + 1};
   v.last.need_ns = kNever;
+}
+
+void ConservativeStation::set_absent_at_start(int neighbour, TimeNs now_ns) {
+  auto it = neighbours_.find(neighbour);
+  if (started_ || it == neighbours_.end() || it->second.present || !it->second.engine_alive) return;
+  it->second.engine_alive = false;
+  engine_.set_neighbour_alive(neighbour, false, now_ns);
 }
 
 TimeNs ConservativeStation::settled_ns() const {
@@ -140,6 +152,14 @@ Promise ConservativeStation::current_promise() const {
   for (const PendingLiveliness& d : deaths_) {
     const TimeNs t = saturating_add(d.at_ns, kSubmitLookahead_ns);
     p = {std::min(p.any_ns, t), std::min(p.uplink_ns, t), std::min(p.downlink_ns, t)};
+  }
+  // A neighbour absent: no further than the join horizon allows (relay/promise.hpp).
+  const bool all_present = std::all_of(neighbours_.begin(), neighbours_.end(),
+                                       [](const auto& kv) { return kv.second.present; });
+  if (!all_present) {
+    const TimeNs from = std::max<TimeNs>(0, decided_ns_ + 1);
+    const TimeNs cap = (from / kJoinHorizon_ns + 2) * kJoinHorizon_ns;
+    p = {std::min(p.any_ns, cap), std::min(p.uplink_ns, cap), std::min(p.downlink_ns, cap)};
   }
   return published_ ? at_least(p, published_->promise) : p;
 }

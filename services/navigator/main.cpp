@@ -15,6 +15,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "bha/command_auth.hpp"
 #include "bha/imu_flags.hpp"
@@ -23,6 +24,8 @@
 #include "nav/increment_csv.hpp"
 #include "nav/online_navigator.hpp"
 #include "nav/online_navigator_preset.hpp"
+#include "nav/survey.hpp"
+#include "services/kit/drilling_plan_options.hpp"
 #include "services/kit/endpoints.hpp"
 #include "services/kit/service_run.hpp"
 
@@ -51,6 +54,11 @@ struct Options {
   double hold_s = 3.0;  // how long a gap in the sequence is waited for before it is bridged
   double md_m = 0.0;
   bool no_rotation = false;
+  std::string aiding = "rida";        // rida | rida+mag
+  std::string mag_reference = "wmm";  // with rida+mag: wmm | ifr
+  // --well: the surveys' md from the drilling plan the capsule follows (the rig's depth), and
+  // their positions by minimum curvature from its start point (the tie-on).
+  kit::DrillingPlanOptions plan;
 };
 
 nav::OnlineNavigatorConfig nav_config(const Options& o) {
@@ -64,7 +72,12 @@ nav::OnlineNavigatorConfig nav_config(const Options& o) {
   c.rida_request_after_static_s = o.rida_after_static_s;
   c.rida_rate_radps = o.rida_rate_dps * kDeg;
   c.rida_duration_s = o.rida_duration_s;
-  nav::apply_sensor_preset(c, nav::imu_preset_by_name(o.imu));
+  const nav::ImuPreset preset = nav::imu_preset_by_name(o.imu);
+  nav::apply_sensor_preset(c, preset);
+  if (o.aiding == "rida+mag") {
+    c.magnetometer = nav::site_magnetometer_aiding(
+        c, preset, nav::magnetic_reference_from_string(o.mag_reference));
+  }
   return c;
 }
 
@@ -220,6 +233,14 @@ int run(const Options& o, kit::ServiceRun& svc) {
 
   nav::OnlineNavigator navigator(nav_config(o));
   navigator.set_measured_depth_m(o.md_m);
+  // The string's figures do not change md; the plan is only asked for depth and the tie-on.
+  nav::DrillingMotionParams no_string;
+  no_string.ramp_s = 0.0;
+  const auto plan =
+      kit::make_drilling_plan(o.plan, no_string, o.lat_deg * kDeg, o.lon_deg * kDeg, o.height_m);
+  std::vector<nav::SurveyStation> surveyed;
+  std::set<int> rida_stands;  // connections (plan stands) that had their R-IDA
+  nlohmann::json surveys_json = nlohmann::json::array();
   std::ofstream csv(dir / "navigator-input.csv");
   nav::write_increment_csv_header(csv);
 
@@ -244,21 +265,86 @@ int run(const Options& o, kit::ServiceRun& svc) {
     st.azi_rad = sv.azimuth_rad;
     st.sigma_inc_rad = sv.inclination_sigma_rad;
     st.sigma_azi_rad = sv.azimuth_sigma_rad;
+    if (plan) {
+      // The rig's depth when the pumps went off (the stop's start): the string stands still
+      // from then on, while the stop's last quiet sample may already be a few cm into the
+      // next stand (the string's speed ramps up from rest).
+      st.md_m = plan->md_at(static_cast<double>(sv.start_ns) * 1e-9);
+      // Minimum curvature through every survey so far, from the plan's start (the tie-on).
+      const auto tie = plan->path().at_md(plan->start_md_m());
+      surveyed.push_back({st.md_m, sv.inclination_rad, sv.azimuth_rad});
+      if (surveyed.size() > 1 && !(surveyed.back().md_m > surveyed[surveyed.size() - 2].md_m)) {
+        // Two stops at one depth (a stop split by a pause): the later survey replaces it.
+        surveyed.erase(surveyed.end() - 2);
+      }
+      const auto pts = nav::minimum_curvature(surveyed, {tie.tvd_m, tie.north_m, tie.east_m});
+      st.tvd_m = pts.back().tvd_m;
+      st.north_m = pts.back().north_m;
+      st.east_m = pts.back().east_m;
+      st.dls_rad_per_m = pts.back().dogleg_severity_radpm;
+    }
     survey_out.write(st);
+    surveys_json.push_back({{"station_index", st.station_index},
+                            {"stop_index", sv.stop_index},
+                            {"start_s", static_cast<double>(sv.start_ns) * 1e-9},
+                            {"end_s", static_cast<double>(sv.end_ns) * 1e-9},
+                            {"rotated", sv.rotated},
+                            {"md_m", st.md_m},
+                            {"inc_rad", st.inc_rad},
+                            {"azi_rad", st.azi_rad},
+                            {"sigma_inc_rad", st.sigma_inc_rad},
+                            {"sigma_azi_rad", st.sigma_azi_rad},
+                            {"tvd_m", st.tvd_m},
+                            {"north_m", st.north_m},
+                            {"east_m", st.east_m}});
     fmt::print(stderr,
                "navigator: survey {} at md {:.1f} m: inc {:.3f} ± {:.3f}°, azi {:.3f} ± {:.3f}°\n",
                st.station_index, st.md_m, st.inc_rad / kDeg, st.sigma_inc_rad / kDeg,
                st.azi_rad / kDeg, st.sigma_azi_rad / kDeg);
+    if (sv.magnetic_taken) {
+      const auto& m = sv.magnetic;
+      fmt::print(stderr,
+                 "navigator: survey {} magnetometer: |B| {:+.3f} uT (tol {:.3f}), dip {:+.3f}° "
+                 "(tol {:.3f}), heading innovation {:+.3f} ± {:.3f}°: {}\n",
+                 st.station_index, m.quality.total_error_ut, m.quality.total_tolerance_ut,
+                 m.quality.dip_error_rad / kDeg, m.quality.dip_tolerance_rad / kDeg,
+                 m.heading.innovation_rad / kDeg, m.heading.sigma_rad / kDeg,
+                 m.applied             ? "applied"
+                 : !m.quality.passed() ? "flagged by the field-quality check, not used"
+                                       : "gated out");
+    }
   };
   while (!svc.stopping()) {
     const int64_t mono = kit::monotonic_ns();
     while (auto row = order.next(mono, hold_ns)) {
       nav::write_increment_csv_row(csv, row->seq, row->sample);
+      if (plan)
+        navigator.set_measured_depth_m(
+            plan->md_at(static_cast<double>(row->sample.time_ns) * 1e-9));
       const int64_t t0 = kit::monotonic_ns();
       const auto step = navigator.push(row->sample);
       cost_us.push_back(static_cast<double>(kit::monotonic_ns() - t0) * 1e-3);
       if (step.survey) publish_survey(*step.survey);
-      if (step.rotation) {
+      // With the rig's schedule (the plan), one R-IDA per connection, and only one that ends
+      // before drilling resumes: a stop split in two (a transient in the data) must not spin
+      // the motor on top of the string's rotation, which clips the gyros (docs/drilling.md).
+      std::optional<std::string> held;
+      if (step.rotation && plan) {
+        const double now_s = static_cast<double>(row->sample.time_ns) * 1e-9;
+        const auto here = plan->point_at(now_s);
+        const auto after = plan->point_at(now_s + step.rotation->duration_s);
+        if (here.phase != nav::DrillingPhase::kStop || after.phase != nav::DrillingPhase::kStop ||
+            after.stand != here.stand)
+          held = "drilling resumes before the rotation would end";
+        else if (rida_stands.count(here.stand) != 0)
+          held = "this connection had its rotation";
+        else
+          rida_stands.insert(here.stand);
+        if (held)
+          fmt::print(stderr, "navigator: stop {}: no R-IDA command: {} (the rig's schedule)\n",
+                     step.rotation->stop_index, *held);
+      }
+      if (step.rotation && !held) {
         MotorCommand c;
         c.motor_id = o.motor_id;
         // Strictly increasing within the run, also across a navigator restart.
@@ -308,6 +394,10 @@ int run(const Options& o, kit::ServiceRun& svc) {
       {"rotations_requested", c.rotations_requested},
       {"commands_sent", commands},
       {"surveys", c.surveys},
+      {"aiding", o.aiding},
+      {"magnetic_surveys", c.magnetic_surveys},
+      {"magnetic_applied", c.magnetic_applied},
+      {"magnetic_flagged", c.magnetic_flagged},
       {"nav_state_published", nav_published},
       {"nav_state_age_ms", quantiles(age_ms)},
       {"cost_per_sample_us", quantiles(cost_us)},
@@ -318,14 +408,16 @@ int run(const Options& o, kit::ServiceRun& svc) {
       {"final_pitch_deg", out.attitude.pitch_rad / kDeg},
       {"final_azimuth_deg", out.attitude.azimuth_rad / kDeg},
       {"final_azimuth_sigma_deg", out.attitude_sigma_rad[2] / kDeg},
+      {"survey_stations", surveys_json},
       // The same samples through the same filter, offline.
       {"replay_command",
        fmt::format("ridanet nav {} --format increments --imu {} --alignment-s {} "
                    "--rida-request-after-s {} --rida-duration-s {} --rida-rate-dps {} --lat-deg {} "
-                   "--lon-deg {} --height-m {} --declination-deg {} --json",
+                   "--lon-deg {} --height-m {} --declination-deg {} --aiding {} "
+                   "--mag-reference {} --json",
                    (dir / "navigator-input.csv").string(), o.imu, o.alignment_s,
                    o.rida_after_static_s, o.rida_duration_s, o.rida_rate_dps, o.lat_deg, o.lon_deg,
-                   o.height_m, o.declination_deg)}};
+                   o.height_m, o.declination_deg, o.aiding, o.mag_reference)}};
   std::ofstream(dir / "navigator.json") << j.dump(2) << "\n";
   fmt::print(stderr, "navigator: {}\n", j.dump());
   return 0;
@@ -362,17 +454,30 @@ int main(int argc, char** argv) {
   app.add_option("--rida-rate-dps", o.rida_rate_dps, "R-IDA rotation rate (thesis: 281.25)")
       ->capture_default_str();
   app.add_flag("--no-rotation", o.no_rotation, "Never command a rotation (ZUPT only)");
+  app.add_option("--aiding", o.aiding,
+                 "rida | rida+mag (adds one magnetometer survey and heading update per rotation)")
+      ->check(CLI::IsMember({"rida", "rida+mag"}))
+      ->capture_default_str();
+  app.add_option("--mag-reference", o.mag_reference,
+                 "rida+mag: the reference field's uncertainty model, wmm | ifr")
+      ->check(CLI::IsMember({"wmm", "ifr"}))
+      ->capture_default_str();
   app.add_option("--nav-rate-hz", o.nav_rate_hz, "surface/nav_state rate (real time)")
       ->capture_default_str();
   app.add_option("--hold-s", o.hold_s,
                  "How long a gap is waited for before it is bridged (model s)")
       ->capture_default_str();
-  app.add_option("--md-m", o.md_m, "Measured depth of the surveys")->capture_default_str();
+  app.add_option("--md-m", o.md_m, "Measured depth of the surveys (without --well)")
+      ->capture_default_str();
+  kit::add_drilling_plan_options(app, o.plan);
   CLI11_PARSE(app, argc, argv);
   kit::ServiceRun svc("ridanet-navigator");
   try {
     svc.start(o.service);
     return run(o, svc);
+  } catch (const nav::CsvError& e) {
+    fmt::print(stderr, "ridanet-navigator: {}\n", e.what());
+    return 2;
   } catch (const std::invalid_argument& e) {
     fmt::print(stderr, "ridanet-navigator: {}\n", e.what());
     return 2;

@@ -29,6 +29,10 @@ using kit::ModelClock;
 using kit::monotonic_ns;
 using relay::TimeNs;
 
+// Wall time within which a joining station's first promise reaches its neighbours (DDS on one
+// host delivers in well under a millisecond; 50 ms absorbs a loaded 2-core machine's wake lag).
+constexpr double kJoinDelivery_s = 0.05;
+
 std::chrono::steady_clock::time_point steady_at(int64_t monotonic) {
   // steady_clock is CLOCK_MONOTONIC on Linux (libstdc++).
   return std::chrono::steady_clock::time_point(std::chrono::nanoseconds(monotonic));
@@ -133,6 +137,34 @@ struct StationHost::Impl {
   std::unique_ptr<kit::RunFollower> follower;  // on the first station's participant
   std::atomic<bool> stop{false};
   WakeLag lag;
+  int exit_code = 0;
+
+  static constexpr int64_t kRefusalLinger_ns = 1'000'000'000;
+  // A neighbour on another firmware: its frames cannot be read as this station's, so the
+  // string is refused rather than run with nonsense on its air (exit 2).
+  bool firmware_refused() {
+    for (auto& h : stations) {
+      const auto m = h->air->firmware_mismatch();
+      if (!m) continue;
+      fmt::print(stderr,
+                 "ridanet-relay: station {} runs firmware {} but its neighbour {} runs {}: one "
+                 "string runs one firmware; start every relay with the same --firmware "
+                 "(ridanet up --firmware passes one to all)\n",
+                 h->cfg.index, relay::firmware_name(h->cfg.firmware), m->neighbour,
+                 relay::firmware_name(m->firmware));
+      exit_code = 2;
+      // Stay on the air a moment longer, so the neighbour that has not heard this station yet
+      // does (and refuses too) rather than waiting for a start that will not come.
+      const int64_t until = monotonic_ns() + kRefusalLinger_ns;
+      for (auto& other : stations) other->air->keepalive_now(monotonic_ns());
+      while (!stop && monotonic_ns() < until) {
+        write_keepalives(monotonic_ns());
+        bell.wait_until(steady_at(until));
+      }
+      return true;
+    }
+    return false;
+  }
 
   std::unique_ptr<RoleApp> make_app(const relay::StationConfig& cfg, bus::Participant& p) {
     const bool bha = cfg.role == relay::StationRole::bha;
@@ -141,11 +173,12 @@ struct StationHost::Impl {
       case Source::none:
         return nullptr;
       case Source::synthetic: {
-        if (bha) return std::make_unique<SyntheticLoadBha>(opt.stream);
+        if (bha) return std::make_unique<SyntheticLoadBha>(opt.stream, opt.saturate_packets);
         if (!surface) return nullptr;
         const double loss_timeout_s = std::max(
             opt.loss_timeout_s, opt.loss_timeout_per_hop_s * static_cast<double>(cfg.index));
-        return std::make_unique<SyntheticLoadSurface>(p, opt.stream, loss_timeout_s);
+        return std::make_unique<SyntheticLoadSurface>(p, opt.stream, loss_timeout_s,
+                                                      opt.saturate_packets);
       }
       case Source::capsule: {
         if (bha) return std::make_unique<BhaBridge>(p, opt.bridge, bell);
@@ -173,9 +206,8 @@ struct StationHost::Impl {
       auto h = std::make_unique<Hosted>();
       h->cfg = std::move(cfg);
       if (!opt.shared_participant || !shared)
-        h->participant =
-            bus::Participant::create(opt.vendor, opt.domain, bus::NetworkProfile::loopback(),
-                                     one_scope ? common_scope : station_scope(h->cfg));
+        h->participant = bus::Participant::create(opt.vendor, opt.domain, opt.profile,
+                                                  one_scope ? common_scope : station_scope(h->cfg));
       else
         h->participant = shared;
       if (opt.shared_participant) shared = h->participant;
@@ -234,6 +266,14 @@ struct StationHost::Impl {
         fmt::print(stderr,
                    "station {} promise messages: {} for a need, {} for a waiting neighbour\n",
                    st.station_id, c.messages_for_need, c.messages_for_waiter);
+        if (c.promise_violations > 0)
+          fmt::print(stderr,
+                     "station {} first promise violation: a frame at {:.6f} s under a promise "
+                     "of {:.6f} s\n",
+                     st.station_id, static_cast<double>(c.first_violation_start_ns) * 1e-9,
+                     c.first_violation_promise_ns == relay::kNever
+                         ? -1.0
+                         : static_cast<double>(c.first_violation_promise_ns) * 1e-9);
       }
       if (h->app) h->app->log_final(h->model_time());
     }
@@ -244,7 +284,9 @@ struct StationHost::Impl {
   // present, and with none present it would decide ahead of frames still on their way to it
   // (Fast DDS can match a second after the run control is seen). Needed, not enough: see the
   // open fault in docs/station.md.
-  void wait_for_neighbours() {
+  // Meanwhile its keep-alives promise where it may start at the earliest (two join horizons
+  // past now), so that a neighbour that counts it present from them is not held back.
+  void wait_for_neighbours(const ModelClock& clock) {
     constexpr int64_t kRejoinDiscovery_ns = 5'000'000'000;
     constexpr int64_t kRecheck_ns = 50'000'000;
     const int64_t until = monotonic_ns() + kRejoinDiscovery_ns;
@@ -261,22 +303,27 @@ struct StationHost::Impl {
                      kRejoinDiscovery_ns / 1'000'000'000);
         return;
       }
+      for (auto& h : stations)
+        h->air->set_prestart_ns(std::max<TimeNs>(0, clock.now()) + 2 * relay::kJoinHorizon_ns);
       write_keepalives(mono);
       bell.wait_until(steady_at(std::min(until, mono + kRecheck_ns)));
     }
   }
 
   // 1. Until the start: report (neighbours heard is what the launcher waits on), keep alive.
-  // `late`: the run was already running when we first looked (a restarted station).
+  // `late`: the run's epoch lies before this station began waiting for it (a restarted
+  // station). Not "the run is running when the clock is first seen": Fast DDS may deliver the
+  // run control a second after a restarted station starts looking, and such a station must
+  // still join as one (found in the KillMiddle runs on Fast DDS, docs/station.md).
   std::optional<ModelClock> wait_for_start(bool& late) {
     late = false;
+    const int64_t looking_since = monotonic_ns();
     if (opt.autostart_after_s >= 0.0)
       return kit::autostart_clock(opt.autostart_after_s, opt.time_scale);
     const auto period = static_cast<int64_t>(opt.stats_period_s * 1e9);
     int64_t next_stats = 0;
-    bool first = true;
     for (;;) {
-      if (stop) return std::nullopt;
+      if (stop || firmware_refused()) return std::nullopt;
       collect_liveliness();
       const int64_t mono = monotonic_ns();
       if (mono >= next_stats) {
@@ -286,10 +333,9 @@ struct StationHost::Impl {
       write_keepalives(mono);
       if (follower->stopping()) return std::nullopt;
       if (auto c = follower->clock()) {
-        late = first && c->now() > 0;
+        late = c->epoch_ns() < looking_since;
         return c;
       }
-      first = false;
       int64_t wake = next_stats;
       for (auto& h : stations) wake = std::min(wake, h->air->next_keepalive_mono_ns());
       bell.wait_until(steady_at(wake));
@@ -363,14 +409,23 @@ struct StationHost::Impl {
     const auto period = static_cast<int64_t>(opt.stats_period_s * 1e9);
     bool late = false;
     const auto start = wait_for_start(late);
-    if (!start) return 0;
+    if (!start) return exit_code;
     const ModelClock clock = *start;
     // Wait for the epoch itself without spinning (the doorbell may ring meanwhile).
     while (!stop && monotonic_ns() < clock.epoch_ns()) bell.wait_until(steady_at(clock.epoch_ns()));
     if (stop) return 0;
-    if (late) wait_for_neighbours();
-    // Every station of a run starts at model time 0 (a restarted one where the run is now).
-    const TimeNs t0 = late ? std::max<TimeNs>(0, clock.now()) : 0;
+    // Every station of a run starts at model time 0. A restarted one joins two join horizons
+    // and a delivery margin past where the run is now: its neighbours, promising no further
+    // than two horizons past what they decided while it was absent (relay/promise.hpp), hear
+    // its first promise before they decide that far, so no promise they published lies after
+    // its first frame.
+    if (late) wait_for_neighbours(clock);
+    const auto join_margin_ns = static_cast<TimeNs>(kJoinDelivery_s * clock.scale() * 1e9);
+    const TimeNs t0 =
+        late ? std::max<TimeNs>(0, clock.now()) + 2 * relay::kJoinHorizon_ns + join_margin_ns : 0;
+    if (late)
+      fmt::print(stderr, "ridanet-relay: joining the running string at model time {:.3f} s\n",
+                 static_cast<double>(t0) * 1e-9);
     double duration_s = opt.autostart_after_s >= 0.0 ? opt.duration_s : 0.0;
     if (opt.autostart_after_s < 0.0)
       if (auto rc = follower->latest()) duration_s = rc->duration_s;
@@ -388,9 +443,14 @@ struct StationHost::Impl {
           std::chrono::duration<double>(topics::kStationLease).count() * clock.scale() * 1e9);
       h->sync = std::make_unique<relay::ConservativeStation>(h->cfg, t0, end, h->submitter.get(),
                                                              lease_ns);
+      if (h->app) h->app->attach(h->sync->engine(), t0, end);
       // Discovery before the start: every neighbour the launcher saw matched is present.
       for (const auto& n : h->cfg.neighbours)
         if (h->air->matched(n.index)) h->sync->set_present(n.index, true, t0);
+      // One that was not (a relay not yet in a growing string's hole) is no route until it is:
+      // frames offered to it would be lost unanswered.
+      for (const auto& n : h->cfg.neighbours)
+        if (!h->air->matched(n.index)) h->sync->set_absent_at_start(n.index, t0);
     }
     int64_t next_stats = monotonic_ns();
     bool all_finished_reported = false;
@@ -400,6 +460,7 @@ struct StationHost::Impl {
       const TimeNs pace = opt.pace == Pace::max ? relay::kNever : clock.model_at(mono);
       collect_liveliness();
       if (stop || follower->stopping()) break;
+      if (firmware_refused()) return exit_code;
       for (auto& h : stations) turn(*h, pace, monotonic_ns());
       bool all_finished = true;
       for (auto& h : stations) all_finished = all_finished && h->sync->finished();
@@ -428,10 +489,11 @@ struct StationHost::Impl {
       if (!rung && wake > mono) lag.add(monotonic_ns() - wake);
     }
     // 3. Final report: the state at the end (or at the stop), repeated until the launcher
-    // ends us, so a late reader still gets it (keep-last 1, reliable).
+    // ends us, so a late reader still gets it (keep-last 1, reliable) — or until it is gone
+    // (a process another launcher started, on a host of a string across hosts).
     publish_stats();
     if (!all_finished_reported) log_final();
-    while (!stop) {
+    while (!stop && !follower->launcher_gone()) {
       bell.wait_until(steady_at(monotonic_ns() + period));
       if (!stop) publish_stats();
     }

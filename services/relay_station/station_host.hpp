@@ -10,12 +10,14 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "relay/scenario.hpp"
 #include "relay/station_config.hpp"
 #include "relay/synthetic_source.hpp"
+#include "services/bus/network_profile.hpp"
 #include "services/bus/vendor.hpp"
 #include "services/relay_station/bha_bridge.hpp"
 #include "services/relay_station/surface_bridge.hpp"
@@ -37,6 +39,8 @@ enum class Source {
 struct HostOptions {
   bus::Vendor vendor = bus::Vendor::cyclonedds;
   int32_t domain = 0;
+  // Where its DDS traffic goes (loopback unless a network profile says otherwise).
+  bus::NetworkProfile profile = bus::NetworkProfile::loopback();
   // Every hosted station's endpoints on one participant of the process instead of one
   // participant per station. Each station keeps its own writers and readers, partitions and
   // writer liveliness (manual by topic: per writer), so neighbours are named and a station
@@ -56,8 +60,11 @@ struct HostOptions {
   double stats_period_s = 0.5;
   Source source = Source::synthetic;
   relay::SyntheticStreamParams stream;  // synthetic
-  BridgeParams bridge;                  // capsule, BHA end
-  SurfaceParams surface;                // capsule, surface end
+  // Synthetic: Digi's throughput test instead of the stream's schedule (this many packets
+  // into the BHA's UART as fast as flow control allows; SyntheticLoadBha).
+  std::optional<uint64_t> saturate_packets;
+  BridgeParams bridge;    // capsule, BHA end
+  SurfaceParams surface;  // capsule, surface end
   // The surface's log of every sample it delivered (capsule source; empty: none). `ridanet
   // verify` compares it with the capsule's own log.
   std::string delivered_log_path;

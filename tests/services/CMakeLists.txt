@@ -1,7 +1,7 @@
 # Service-level tests: whole strings launched with `ridanet up`, each gtest case inside its own
 # private network namespace (tests/bus/netns_exec.sh). They run in real time, so they run alone
 # (RUN_SERIAL): a starved station answers late and the model counts it as a lost ACK.
-foreach(name drill_string goodput_against_hops whole_system string_scale)
+foreach(name drill_string drilling goodput_against_hops whole_system string_scale)
   set(t services_test_${name})
   add_executable(${t} test_${name}.cpp)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR})
@@ -16,6 +16,22 @@ foreach(name drill_string goodput_against_hops whole_system string_scale)
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "services;dds" TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
+
+# A string across three "hosts" (network namespaces on a bridge) inside the test's own sandbox
+# (tests/support/hosts_sandbox.sh 3): each gtest case gets a fresh one.
+set(t services_test_hosts_string)
+add_executable(${t} test_hosts_string.cpp)
+target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(${t} PRIVATE RIDANET_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+                                        RIDANET_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(${t} PRIVATE ridanet_bus ridanet_kit nlohmann_json::nlohmann_json GTest::gtest
+                                   GTest::gtest_main ridanet_warnings)
+set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests
+                                      CROSSCOMPILING_EMULATOR
+                                      "${CMAKE_SOURCE_DIR}/tests/support/hosts_sandbox.sh;3")
+add_dependencies(${t} ridanet ridanet-relay wire_tap)
+gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS "services;dds;hosts" TIMEOUT 150 RUN_SERIAL TRUE)
 
 # The radio's control packets: DDS-free, but compiled into the relay host.
 add_executable(services_test_control_packets test_control_packets.cpp)

@@ -2,7 +2,7 @@
 // goodput_max_bps, elapsed_s), one hop bounded by what a 115 200-baud UART carries (8N1, 9
 // octets of TX16/RX16 framing around each packet: XBee 802.15.4 manual 90000982), fewer bits
 // per second with more hops, the DigiMesh preset likewise bounded by its own UART frames, bad
-// input exits 2.
+// input exits 2. (--dds runs: tests/services/test_goodput_against_hops.cpp.)
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -68,6 +68,26 @@ TEST(ThroughputCommand, DigiMeshOneHopIsBoundedByItsUartFrames) {
   EXPECT_LT(g3, g);
 }
 
+// A host that waits for each Transmit Status (0x8B, 7 frame-data octets + 4 framing) before its
+// next Transmit Request (14 + payload + 4) no longer overlaps the UART with the air: each
+// packet costs at least both frames' serial time (10 bits an octet at 115 200 baud) plus its
+// data frame on the air (54 + payload octets of PSDU, 6 of SHR/PHR, 32 us an octet: 90002277
+// "Maximum payload", IEEE 802.15.4-2006 6.5.3) and its network ACK (54 + 6 octets).
+TEST(ThroughputCommand, HostWaitingForTxStatusPaysSerialAndAirInTurn) {
+  const auto overlap = run_json("--firmware digimesh --hops 1 --bytes 7000 --baud 115200");
+  const auto waits =
+      run_json("--firmware digimesh --hops 1 --bytes 7000 --baud 115200 --host-waits-tx-status");
+  EXPECT_TRUE(waits["host_waits_tx_status"].get<bool>());
+  const double p = waits["packet_octets"].get<double>();
+  const double octet_s = 10.0 / 115200.0;
+  const double per_packet_s =
+      (p + 18.0 + 11.0) * octet_s + (54.0 + p + 6.0) * 32e-6 + (54.0 + 6.0) * 32e-6;
+  const double g = waits["goodput_bps"].get<double>();
+  EXPECT_LE(g, p * 8.0 / per_packet_s);
+  EXPECT_LT(g, 0.6 * overlap["goodput_bps"].get<double>());
+  EXPECT_TRUE(waits["complete"].get<bool>());
+}
+
 TEST(ThroughputCommand, TextOutputHasTheFixedKeys) {
   const auto r = run_ridanet("throughput --firmware 802.15.4 --hops 1 --bytes 5000 --baud 115200");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -82,8 +102,9 @@ TEST(ThroughputCommand, BadOrUnsupportedInputExits2) {
   EXPECT_EQ(run_ridanet("throughput --firmware zigbee --hops 1 --bytes 10 --baud 115200").exit_code,
             2);
   const auto dds = run_ridanet(
-      "throughput --firmware 802.15.4 --hops 1 --bytes 10 --baud 115200 --dds cyclonedds");
+      "throughput --firmware 802.15.4 --hops 1 --bytes 10 --baud 115200 --dds opensplice");
   EXPECT_EQ(dds.exit_code, 2);
+  EXPECT_NE(dds.err.find("cyclonedds, fastdds or mixed"), std::string::npos) << dds.err;
   EXPECT_EQ(run_ridanet("throughput --help").exit_code, 0);
 }
 
