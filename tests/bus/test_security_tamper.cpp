@@ -43,7 +43,7 @@ fs::path fresh(const std::string& name) {
 std::string profile(const fs::path& dir, int k) {
   const auto p = dir / ("h" + std::to_string(k) + ".toml");
   std::ofstream(p) << "name = \"tamper-h" << k << "\"\ninterface_address = \"10.77.0." << k + 1
-                   << "\"\npeers = [\"10.77.0.1\", \"10.77.0.2\"]\nmax_participants_per_host = 4\n";
+                   << "\"\npeers = [\"10.77.0.1\", \"10.77.0.2\"]\nmax_participants_per_host = 20\n";
   return p.string();
 }
 
