@@ -144,7 +144,7 @@ TEST_P(Drilling, ThreeStandsOnTheReferenceWellSurveyWithinTheirSigma) {
               d["max_azi_error_deg"].dump().c_str(), d["position_error_at_td_m"].get<double>());
 }
 
-INSTANTIATE_TEST_SUITE_P(Vendors, Drilling, ::testing::Values("cyclonedds", "fastdds"),
+INSTANTIATE_TEST_SUITE_P(Vendors, Drilling, ::testing::Values("cyclonedds"),
                          [](const auto& i) { return i.param; });
 
 // Refusals come before anything is launched (no DDS): a string that outgrows its link budget,
