@@ -282,10 +282,10 @@ struct StationHost::Impl {
   // A station that rejoins a running string steps only once it has matched its neighbours' air
   // (or waited kRejoinDiscovery for those that are gone): a neighbour not matched is not
   // present, and with none present it would decide ahead of frames still on their way to it
-  // (Fast DDS can match a second after the run control is seen). Needed, not enough: see the
-  // open fault in docs/station.md.
-  // Meanwhile its keep-alives promise where it may start at the earliest (two join horizons
-  // past now), so that a neighbour that counts it present from them is not held back.
+  // (Fast DDS can match a second after the run control is seen; docs/station.md, "Joining a
+  // running string"). Meanwhile its keep-alives promise where it may start at the earliest (two
+  // join horizons past now), so that a neighbour that counts it present from them is not held
+  // back.
   void wait_for_neighbours(const ModelClock& clock) {
     constexpr int64_t kRejoinDiscovery_ns = 5'000'000'000;
     constexpr int64_t kRecheck_ns = 50'000'000;
