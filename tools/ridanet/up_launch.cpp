@@ -30,6 +30,18 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
     if (!o.security_dir.empty())
       c.argv.insert(c.argv.end(), {"--security-dir", o.security_dir, "--identity", c.name});
   };
+  // What every process of the run is started with: its binary, vendor, domain, run and folder.
+  const auto common = [&](const std::string& bin, std::size_t index) {
+    return std::vector<std::string>{o.bin_dir + "/" + bin,
+                                    "--dds",
+                                    vendor_of(o.dds, index),
+                                    "--domain",
+                                    std::to_string(o.domain),
+                                    "--run-id",
+                                    std::to_string(o.run_id),
+                                    "--run-dir",
+                                    o.run_dir};
+  };
   std::vector<StationBlock> blocks{{0, static_cast<int>(n) - 1}};
   if (o.hosts) blocks = place_stations(*o.hosts, static_cast<int>(n));
   std::size_t proc = 0;
@@ -42,37 +54,18 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
           first == last ? std::to_string(first) : fmt::format("{}-{}", first, last);
       ChildSpec c;
       c.name = "relay-" + range;
-      c.argv = {o.bin_dir + "/ridanet-relay",
-                "--scenario",
-                o.scenario_file,
-                "--stations",
-                range,
-                "--dds",
-                vendor_of(o.dds, proc),
-                "--domain",
-                std::to_string(o.domain),
-                "--run-id",
-                std::to_string(o.run_id),
-                "--source",
-                o.source,
-                "--run-dir",
-                o.run_dir,
-                "--seed",
-                std::to_string(o.seed),
-                "--queue",
-                std::to_string(o.queue),
-                "--stats-period-s",
-                "0.5",
-                "--time-scale",
-                fmt::format("{}", o.time_scale),
-                "--participant",
-                o.participant,
-                "--pace",
-                o.pace,
-                "--firmware",
-                o.firmware,
-                "--api-mode",
-                std::to_string(o.api_mode)};
+      c.argv = common("ridanet-relay", proc);
+      c.argv.insert(c.argv.end(), {"--scenario",       o.scenario_file,
+                                   "--stations",       range,
+                                   "--source",         o.source,
+                                   "--seed",           std::to_string(o.seed),
+                                   "--queue",          std::to_string(o.queue),
+                                   "--stats-period-s", "0.5",
+                                   "--time-scale",     fmt::format("{}", o.time_scale),
+                                   "--participant",    o.participant,
+                                   "--pace",           o.pace,
+                                   "--firmware",       o.firmware,
+                                   "--api-mode",       std::to_string(o.api_mode)});
       if (o.fixed_routes) c.argv.emplace_back("--fixed-routes");
       if (o.host_waits_tx_status) c.argv.emplace_back("--host-waits-tx-status");
       if (o.saturate_packets > 0)
@@ -83,17 +76,6 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
     }
   if (o.source != "capsule") return out;
   // Services: the BHA's next to the BHA radio's vendor, crossing vendors in a mixed string.
-  const auto common = [&](const std::string& bin, std::size_t index) {
-    return std::vector<std::string>{o.bin_dir + "/" + bin,
-                                    "--dds",
-                                    vendor_of(o.dds, index),
-                                    "--domain",
-                                    std::to_string(o.domain),
-                                    "--run-id",
-                                    std::to_string(o.run_id),
-                                    "--run-dir",
-                                    o.run_dir};
-  };
   ChildSpec motor{"motor", common("ridanet-motor", proc + 0), log("motor"), {}, false};
   motor.argv.insert(motor.argv.end(), {"--key", o.key_file});
   ChildSpec capsule{"capsule", common("ridanet-capsule", proc + 1), log("capsule"), {}, false};
