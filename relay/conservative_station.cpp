@@ -669,6 +669,8 @@ std::optional<PromiseMessage> ConservativeStation::take_message(bool force) {
     max_horizon_published_ = m.horizon_ns;
     published_ = m;
     ++c_.promise_messages;
+    last_reason_ = &c_.messages_forced;
+    ++*last_reason_;
     touch();
     taken_generation_ = generation_;
     return m;
@@ -698,12 +700,11 @@ std::optional<PromiseMessage> ConservativeStation::take_message(bool force) {
   const bool due = force || need_news || leap || leap_to_never || for_waiter ||
                    (finished_ && m.promise != published_->promise);
   if (!due) return std::nullopt;
-  if (!force && need_news)
-    ++c_.messages_for_need;
-  else if (!force && for_waiter)
-    ++c_.messages_for_waiter;
-  else if (!force)
-    ++c_.messages_for_leap;
+  last_reason_ = force        ? &c_.messages_forced
+                 : need_news  ? &c_.messages_for_need
+                 : for_waiter ? &c_.messages_for_waiter
+                              : &c_.messages_for_leap;
+  ++*last_reason_;
   published_ = m;
   max_horizon_published_ = std::max(max_horizon_published_, m.horizon_ns);
   ++c_.promise_messages;

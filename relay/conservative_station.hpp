@@ -77,6 +77,7 @@ struct ConservativeCounters {
   std::uint64_t messages_for_need = 0;
   std::uint64_t messages_for_waiter = 0;
   std::uint64_t messages_for_leap = 0;  // a promise far beyond the one published, unasked
+  std::uint64_t messages_forced = 0;    // the first, and the host's keep-alives (liveliness)
   std::uint64_t frames_sent = 0;
   std::uint64_t promise_violations = 0;  // frames started before a promise we published
   // The first of them: the frame's start and the promise it broke (diagnosis).
@@ -126,7 +127,11 @@ class ConservativeStation {
   // the last message carry it too, so the caller may attach it to the last of them.
   std::optional<PromiseMessage> take_message(bool force);
   // Marks that the message just taken rides on a frame (not counted as promise-only).
-  void note_attached() { --c_.promise_messages; }
+  // The reason counters count promise-only messages too.
+  void note_attached() {
+    --c_.promise_messages;
+    if (last_reason_) --*last_reason_;
+  }
 
   [[nodiscard]] Station& engine() { return engine_; }
   [[nodiscard]] const Station& engine() const { return engine_; }
@@ -222,6 +227,7 @@ class ConservativeStation {
   }
   std::array<Cause, 3> self_cause_;
   ConservativeCounters c_;
+  std::uint64_t* last_reason_ = nullptr;  // the counter the last message taken went to
 };
 
 }  // namespace ridanet::relay

@@ -140,7 +140,7 @@ StationAir::StationAir(bus::Participant& p, const relay::StationConfig& cfg, Doo
 }
 
 void StationAir::transmit(const relay::AirFrame& f, const relay::PromiseMessage& promise) {
-  last_write_mono_ns_ = kit::monotonic_ns();
+  last_write_mono_ns_ = last_assert_mono_ns_ = kit::monotonic_ns();
   RadioFrame r;
   r.station_id = static_cast<uint32_t>(cfg_.index);
   r.firmware = firmware_code(cfg_.firmware);
@@ -155,7 +155,7 @@ void StationAir::transmit(const relay::AirFrame& f, const relay::PromiseMessage&
 }
 
 void StationAir::promise(const relay::PromiseMessage& promise) {
-  last_write_mono_ns_ = kit::monotonic_ns();
+  last_write_mono_ns_ = last_assert_mono_ns_ = kit::monotonic_ns();
   RadioFrame r;
   r.station_id = static_cast<uint32_t>(cfg_.index);
   r.firmware = firmware_code(cfg_.firmware);
@@ -165,7 +165,16 @@ void StationAir::promise(const relay::PromiseMessage& promise) {
 }
 
 bool StationAir::keepalive_due(int64_t mono_ns) const {
-  return mono_ns - last_write_mono_ns_ >= kKeepaliveAfterNs;
+  return mono_ns - last_assert_mono_ns_ >= kKeepaliveAfterNs;
+}
+
+bool StationAir::sample_due(int64_t mono_ns) const {
+  return mono_ns - last_write_mono_ns_ >= 2 * kKeepaliveAfterNs;
+}
+
+void StationAir::assert_liveliness(int64_t mono_ns) {
+  writer_.assert_liveliness();
+  last_assert_mono_ns_ = mono_ns;
 }
 
 // An empty frame (airtime 0: never a radio frame) asserts the writer's liveliness. Writing is
@@ -190,11 +199,12 @@ void StationAir::keepalive_now(int64_t mono_ns) {
   r.need_from = -1;
   r.promise_derived = false;
   writer_.write(r);
-  last_write_mono_ns_ = mono_ns;
+  last_write_mono_ns_ = last_assert_mono_ns_ = mono_ns;
 }
 
 int64_t StationAir::next_keepalive_mono_ns() const {
-  return last_write_mono_ns_ + kKeepaliveAfterNs;
+  return std::min(last_assert_mono_ns_ + kKeepaliveAfterNs,
+                  last_write_mono_ns_ + 2 * kKeepaliveAfterNs);
 }
 
 std::optional<StationAir::FirmwareMismatch> StationAir::firmware_mismatch() const {

@@ -5,7 +5,8 @@
 // liveliness event is about comes from the writer's partition (resolved on the loop thread:
 // the vendor's partition lookup must not run on its own listener thread). Air liveliness is
 // manual by topic (services/topics.hpp): a station that has written nothing for a third of the
-// lease writes an empty keep-alive frame, which receivers drop before the engine.
+// lease asserts its liveliness (no sample), and after two thirds writes its promise; before
+// the run it writes an empty keep-alive frame, which receivers drop before the engine.
 #pragma once
 
 #include <cstdint>
@@ -34,9 +35,15 @@ class StationAir {
   void transmit(const relay::AirFrame& f, const relay::PromiseMessage& promise);
   // A promise alone.
   void promise(const relay::PromiseMessage& promise);
-  // True when the station has been silent on air for a third of its lease (a promise is due
-  // as its keep-alive).
+  // True when the station has neither written nor asserted its liveliness for a third of its
+  // lease: assert_liveliness is due (or a sample, when sample_due).
   [[nodiscard]] bool keepalive_due(int64_t mono_ns) const;
+  // True when it has written no sample for two thirds of its lease. A Cyclone 0.10 reader that
+  // declared a writer not alive (a late assertion, a frozen process) takes it back only with a
+  // sample (tests/bus/test_qos_events.cpp), so a silent station writes one that often.
+  [[nodiscard]] bool sample_due(int64_t mono_ns) const;
+  // Keeps the air writer alive without a sample its neighbours would have to read.
+  void assert_liveliness(int64_t mono_ns);
   // Before the run: a keep-alive carrying the earliest model time the station may start at (0
   // for a station of a run not started yet; a joining one's lower bound: set_prestart_ns), when
   // due or now.
@@ -86,7 +93,8 @@ class StationAir {
   bus::Writer<RadioFrame> writer_;
   std::unique_ptr<bus::Reader<RadioFrame>> ear_;  // none for a station with no neighbours
   uint32_t frame_counter_ = 0;
-  int64_t last_write_mono_ns_ = 0;
+  int64_t last_write_mono_ns_ = 0;   // a sample
+  int64_t last_assert_mono_ns_ = 0;  // a sample or an assertion
   relay::TimeNs prestart_ns_ = 0;
 
   mutable std::mutex mu_;  // guards the inboxes and the mismatch, filled by DDS threads

@@ -264,9 +264,11 @@ struct StationHost::Impl {
       if (h->sync) {
         const auto& c = h->sync->counters();
         fmt::print(stderr,
-                   "station {} promise messages: {} for a need, {} for a waiting neighbour; "
-                   "{} frames not heard (sent in a void)\n",
-                   st.station_id, c.messages_for_need, c.messages_for_waiter, c.frames_in_void);
+                   "station {} promise-only messages: {} for a need, {} for a waiting "
+                   "neighbour, {} unasked (a leap), {} forced (first, keep-alive); {} frames "
+                   "not heard (sent in a void)\n",
+                   st.station_id, c.messages_for_need, c.messages_for_waiter, c.messages_for_leap,
+                   c.messages_forced, c.frames_in_void);
         if (c.promise_violations > 0)
           fmt::print(stderr,
                      "station {} first promise violation: a frame at {:.6f} s under a promise "
@@ -362,7 +364,8 @@ struct StationHost::Impl {
                                   s.end_ns() == relay::kNever ? relay::kNever : s.end_ns() - 1)),
                   s.engine());
     const bool frames = !h.outbox.empty();
-    auto m = s.take_message(frames || h.air->keepalive_due(mono));
+    // Liveliness: asserted when due, a sample only after a long silence (station_air.hpp).
+    auto m = s.take_message(frames || h.air->sample_due(mono));
     if (frames) {
       for (std::size_t k = 0; k < h.outbox.size(); ++k) {
         // Every frame carries the promise in force; the last one the new one.
@@ -378,6 +381,8 @@ struct StationHost::Impl {
       h.outbox.clear();
     } else if (m) {
       h.air->promise(*m);
+    } else if (h.air->keepalive_due(mono)) {
+      h.air->assert_liveliness(mono);
     }
     if (m) h.last = *m;
     // How far an overdue decision fell behind the wall clock (pace real).

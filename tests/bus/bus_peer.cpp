@@ -24,6 +24,7 @@ namespace {
 struct AnyWriter {
   std::function<bool(bus::Clock::time_point)> wait_matched;
   std::function<void(uint32_t count)> write_batch;
+  std::function<void()> assert_liveliness;
 };
 
 template <class T>
@@ -32,14 +33,16 @@ AnyWriter make_any(bus::Participant& p, const std::string& topic, const bus::Qos
   return AnyWriter{[w](bus::Clock::time_point d) { return w->wait_for_readers(1, d); },
                    [w](uint32_t n) {
                      for (uint32_t k = 0; k < n; ++k) w->write(samples::make_sample<T>(k));
-                   }};
+                   },
+                   [w] { w->assert_liveliness(); }};
 }
 
-// Waits for SIGTERM/SIGINT up to timeout; true if it came.
-bool wait_signal(milliseconds timeout, const sigset_t& set) {
+// Waits for a signal of `set` up to timeout; the signal, or 0 if none came.
+int wait_signal(milliseconds timeout, const sigset_t& set) {
   timespec ts{static_cast<time_t>(timeout.count() / 1000),
               static_cast<long>((timeout.count() % 1000) * 1000000)};
-  return sigtimedwait(&set, nullptr, &ts) > 0;
+  const int sig = sigtimedwait(&set, nullptr, &ts);
+  return sig > 0 ? sig : 0;
 }
 
 }  // namespace
@@ -60,6 +63,10 @@ int main(int argc, char** argv) {
   bool manual_liveliness = false;
   app.add_flag("--manual-liveliness", manual_liveliness,
                "liveliness manual by topic (asserted by the writes) instead of automatic");
+  bool assert_only = false;
+  app.add_flag("--assert-liveliness", assert_only,
+               "after the first batch, keep liveliness every --period-ms by asserting it "
+               "(no samples) instead of writing; SIGUSR1 writes one batch");
   app.add_option("--deadline-ms", deadline_ms);
   app.add_option("--partition", partition);
   CLI11_PARSE(app, argc, argv);
@@ -68,6 +75,7 @@ int main(int argc, char** argv) {
   sigemptyset(&set);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGUSR1);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);  // before DDS threads start, so they inherit it
 
   const auto vendor = bus::parse_vendor(vendor_name);
@@ -104,14 +112,24 @@ int main(int argc, char** argv) {
   std::printf("matched_after_ms=%.1f\n",
               duration<double, std::milli>(steady_clock::now() - t0).count());
   std::fflush(stdout);
-  for (;;) {
-    for (auto& w : writers) w.write_batch(count);
+  for (bool write = true;;) {
+    for (auto& w : writers) {
+      if (write || !assert_only)
+        w.write_batch(count);
+      else
+        w.assert_liveliness();
+    }
+    write = false;
     if (period_ms == 0) {
       int sig = 0;
       sigwait(&set, &sig);
       break;
     }
-    if (wait_signal(milliseconds(period_ms), set)) break;
+    const int sig = wait_signal(milliseconds(period_ms), set);
+    if (sig == SIGUSR1)
+      write = true;
+    else if (sig != 0)
+      break;
   }
   return 0;
 }

@@ -279,6 +279,61 @@ TEST_P(QosEvents, ManualLivelinessNamesTheKilledWriterAndReturnsWithWrites) {
   EXPECT_TRUE(three->wait_exit(10s));
 }
 
+// A station idle on air keeps its liveliness by asserting it (services/relay_station/
+// station_air.cpp), not by writing keep-alive samples its neighbours must read: the reader
+// stays alive through four leases of assertions alone and loses the writer within a lease when
+// they stop (SIGSTOP); when they resume (SIGCONT) a Fast reader takes it back, a Cyclone one
+// only with a sample. The air's QoS: reliable, manual by topic.
+TEST_P(QosEvents, ManualLivelinessIsKeptByAssertionsWithoutSamples) {
+  constexpr auto kLease = 1000ms;
+  auto pr = bus::Participant::create(GetParam().reader, 0);
+  auto r = pr->reader<RadioFrame>(
+      "test/RadioFrame",
+      bus::Qos::reliable_keep_last(16).with_liveliness(kLease, bus::Liveliness::manual_by_topic));
+  const auto vendor = std::string(bus::to_string(GetParam().writer));
+  test_support::ChildProcess peer(
+      {test_support::bus_peer_path(), "--vendor", vendor, "--types", "RadioFrame", "--reliability",
+       "reliable", "--liveliness-ms", "1000", "--manual-liveliness", "--assert-liveliness",
+       "--count", "1", "--period-ms", "250"},
+      ::testing::TempDir() + "assert_" + pair_name({GetParam(), 0}) + ".log");
+  ASSERT_TRUE(r.wait_for_liveliness([](const auto& s) { return s.alive_count == 1; }, in(30s)));
+  ASSERT_TRUE(r.wait_for_samples(1, in(10s)));
+  std::size_t samples = r.take().size();
+  // Four leases of assertions alone: never lost, and no sample beyond the first.
+  EXPECT_FALSE(
+      r.wait_for_liveliness([](const auto& s) { return s.not_alive_count > 0; }, in(4 * kLease)))
+      << "liveliness lost while the writer asserted it every 250 ms";
+  EXPECT_EQ(r.liveliness().alive_count, 1);
+  samples += r.take().size();
+  EXPECT_EQ(samples, 1u) << "assertions delivered samples";
+  peer.signal(SIGSTOP);
+  ASSERT_TRUE(r.wait_for_liveliness([](const auto& s) { return s.alive_count == 0; },
+                                    in(kLease + kLease / 3 + 500ms)))
+      << "a writer that stopped asserting stayed alive";
+  peer.signal(SIGCONT);
+  const auto resumed = bus::Clock::now();
+  const auto back = [](const auto& s) { return s.alive_count == 1; };
+  if (GetParam().reader == bus::Vendor::fastdds) {
+    ASSERT_TRUE(r.wait_for_liveliness(back, in(5s)))
+        << "the writer did not come back with its assertions";
+  } else {
+    // A Cyclone 0.10 reader takes a writer it declared not alive back only with a sample:
+    // why a station silent for two thirds of a lease writes one (station_air.cpp).
+    EXPECT_FALSE(r.wait_for_liveliness(back, in(2s)))
+        << "a Cyclone reader took the writer back on assertions alone: the station could "
+           "assert instead of writing after a long silence";
+    peer.signal(SIGUSR1);  // one sample
+    ASSERT_TRUE(r.wait_for_liveliness(back, in(5s)))
+        << "the writer did not come back with a sample";
+  }
+  std::printf("%s: alive again %.0f ms after SIGCONT\n", pair_name({GetParam(), 0}).c_str(),
+              std::chrono::duration<double, std::milli>(bus::Clock::now() - resumed).count());
+  samples += r.take().size();
+  EXPECT_EQ(samples, GetParam().reader == bus::Vendor::fastdds ? 1u : 2u);
+  peer.signal(SIGTERM);
+  EXPECT_TRUE(peer.wait_exit(10s));
+}
+
 TEST_P(QosEvents, DeadlineMissedIsReported) {
   auto pw = bus::Participant::create(GetParam().writer, 0);
   auto pr = bus::Participant::create(GetParam().reader, 0);

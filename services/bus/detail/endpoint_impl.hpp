@@ -44,6 +44,9 @@ class WriterImpl {
   virtual void write_serialized(std::span<const uint8_t> cdr) = 0;
   // True when every matched reliable reader acknowledged every sample within `timeout`.
   virtual bool wait_for_acks(std::chrono::nanoseconds timeout) = 0;
+  // Asserts a manual-by-topic writer's liveliness without a sample (an RTPS HEARTBEAT with
+  // the liveliness flag); throws std::runtime_error with the vendor's return code on failure.
+  virtual void assert_liveliness() = 0;
 };
 
 class ReaderImpl {
