@@ -202,7 +202,8 @@ PromiseShape ConservativeStation::own_shape() const {
     const TimeNs t = submitter_->earliest_submit_ns();
     (submitter_->direction() == Direction::uplink ? sub_up : sub_down) = t;
   }
-  PromiseShape shape = engine_.promise_shape(sub_up, sub_down);
+  PromiseShape shape =
+      engine_.promise_shape(sub_up, sub_down, submitter_ ? submitter_->min_payload_octets() : 0);
   for (const PendingLiveliness& d : deaths_) {
     const TimeNs t = saturating_add(d.at_ns, kSubmitLookahead_ns);
     shape.own = min_of(shape.own, {t, t, t});

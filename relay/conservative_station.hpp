@@ -60,6 +60,9 @@ class Submitter {
   virtual void submit_due(TimeNs at_ns, Station& engine) = 0;
   // Direction of what it submits (uplink at the BHA, downlink at the surface).
   [[nodiscard]] virtual Direction direction() const = 0;
+  // The fewest payload octets its next submission will have (0: unknown). A neighbour then
+  // derives the frame it leads to past the payload's serial time without being told.
+  [[nodiscard]] virtual std::size_t min_payload_octets() const { return 0; }
 };
 
 // A neighbour whose liveliness was lost while this station waited on its promise: decisions

@@ -1366,7 +1366,22 @@ Station::FrameBounds Station::earliest_frames_after(const Event& e) const {
   return {e.at_ns + kReactionLookahead_ns, e.at_ns + kReactionLookahead_ns};
 }
 
-PromiseShape Station::promise_shape(TimeNs submit_uplink_ns, TimeNs submit_downlink_ns) const {
+TimeNs Station::submit_lookahead_ns(std::size_t octets) const {
+  // Transparent mode may packetize before the payload has crossed (RO); DigiMesh's requests
+  // are another frame type: the CCA and turnaround alone there.
+  if (config_.uart_octet_ns == 0 || dm_ || config_.serial.transparent) return kSubmitLookahead_ns;
+  if (submit_lookahead_cache_.first != octets) {
+    XbeeTx16Request req;
+    req.rf_data.assign(octets, 0);  // zeros are never escaped: the shortest wire form
+    submit_lookahead_cache_ = {
+        octets, serial_time_ns(config_.serial.frame_octets(to_api_frame(req), octets)) +
+                    kSubmitLookahead_ns};
+  }
+  return submit_lookahead_cache_.second;
+}
+
+PromiseShape Station::promise_shape(TimeNs submit_uplink_ns, TimeNs submit_downlink_ns,
+                                    std::size_t submit_octets) const {
   FrameBounds own;
   for (const Event& e : events_.items()) {
     const FrameBounds b = earliest_frames_after(e);
@@ -1379,9 +1394,9 @@ PromiseShape Station::promise_shape(TimeNs submit_uplink_ns, TimeNs submit_downl
   s.min_data_ns = min_data_airtime_ns_;
   s.forward_ns = min_forward_ns_;
   s.address = config_.address;
-  const TimeNs up = std::min(own.data_ns, saturating_add(submit_uplink_ns, kSubmitLookahead_ns));
-  const TimeNs down =
-      std::min(own.data_ns, saturating_add(submit_downlink_ns, kSubmitLookahead_ns));
+  const TimeNs after_submit = submit_lookahead_ns(submit_octets);
+  const TimeNs up = std::min(own.data_ns, saturating_add(submit_uplink_ns, after_submit));
+  const TimeNs down = std::min(own.data_ns, saturating_add(submit_downlink_ns, after_submit));
   if (dm_) {
     // DigiMesh: a frame addressed here may release a frame in either direction (a network ACK
     // goes back the way its data came, a route request is a broadcast from any side), so both

@@ -223,8 +223,11 @@ class Station {
   [[nodiscard]] Promise promise(const PromiseInputs& in) const;
   // The same promise as a function of the inputs (promise_of(shape, in) == promise(in)): what
   // its own state fixes, with the earliest submissions the application may make.
-  [[nodiscard]] PromiseShape promise_shape(TimeNs submit_uplink_ns,
-                                           TimeNs submit_downlink_ns) const;
+  // `submit_octets`: the fewest payload octets the next submission has (0: unknown). With the
+  // UART modelled in API mode, the frame it leads to starts no sooner than its TX16 request has
+  // crossed the line, then a CCA and the turnaround.
+  [[nodiscard]] PromiseShape promise_shape(TimeNs submit_uplink_ns, TimeNs submit_downlink_ns,
+                                           std::size_t submit_octets = 0) const;
   // Airtime of the shortest data frame this station can receive (header and FCS, no payload).
   [[nodiscard]] TimeNs min_data_airtime_ns() const { return min_data_airtime_ns_; }
   // From the end of a data frame it receives to the soonest data frame that can follow from
@@ -371,6 +374,9 @@ class Station {
     TimeNs data_ns = kNever;
   };
   [[nodiscard]] FrameBounds earliest_frames_after(const Event& e) const;
+  // From a submission of this many payload octets to the soonest frame it can lead to.
+  [[nodiscard]] TimeNs submit_lookahead_ns(std::size_t octets) const;
+  mutable std::pair<std::size_t, TimeNs> submit_lookahead_cache_{SIZE_MAX, 0};
   [[nodiscard]] FrameBounds after_serial_out(TimeNs at_ns) const;
   std::uint64_t order_ = 0;
   TimeNs processed_ns_ = std::numeric_limits<TimeNs>::min();  // settled (decided or idle) up to

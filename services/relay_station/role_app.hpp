@@ -36,6 +36,8 @@ class RoleApp {
   virtual void poll(relay::TimeNs now_ns, relay::Station& engine) = 0;
   // The earliest model time poll() has work without new input (relay::kNever: none).
   [[nodiscard]] virtual relay::TimeNs next_due_ns() const = 0;
+  // The fewest payload octets its next submission has (0: unknown; relay::Submitter).
+  [[nodiscard]] virtual std::size_t next_min_payload_octets() const { return 0; }
   // A payload the engine delivered at this end of the string.
   virtual void deliver(relay::Direction d, std::span<const uint8_t> payload,
                        relay::TimeNs arrival_ns) = 0;

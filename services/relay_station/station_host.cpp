@@ -56,6 +56,9 @@ class AppSubmitter final : public relay::Submitter {
     if (app_.submits() == Submits::asynchronous) horizon_ns_ = at_ns + hold_ns_;
   }
   relay::Direction direction() const override { return app_.submit_direction(); }
+  std::size_t min_payload_octets() const override {
+    return app_.submits() == Submits::scheduled ? app_.next_min_payload_octets() : 0;
+  }
 
  private:
   RoleApp& app_;

@@ -32,6 +32,9 @@ class SyntheticLoadBha final : public RoleApp {
   }
   void poll(relay::TimeNs now_ns, relay::Station& engine) override;
   [[nodiscard]] relay::TimeNs next_due_ns() const override;
+  [[nodiscard]] std::size_t next_min_payload_octets() const override {
+    return source_ ? source_->packet_octets() : 0;
+  }
   void deliver(relay::Direction, std::span<const uint8_t>, relay::TimeNs) override {}
 
  private:

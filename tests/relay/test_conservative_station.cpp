@@ -38,6 +38,7 @@ class SourceSubmitter final : public Submitter {
     engine.submit_uplink(at_ns, std::move(p.bytes));
   }
   Direction direction() const override { return Direction::uplink; }
+  std::size_t min_payload_octets() const override { return source_.packet_octets(); }
 
  private:
   SyntheticSource source_;

@@ -263,5 +263,36 @@ TEST(XbeeSerial, DigiMeshCtsFollowsTheFlowControlThreshold) {
   EXPECT_EQ(bha.counters(200'000'000).di_high_water_octets, 190u);
 }
 
+// A submission's promise (relay/conservative_station.hpp, Submitter::min_payload_octets):
+// with its size known, no frame can follow it before its TX16 request (the manual's 9 octets
+// around the payload) has crossed the UART, then a CCA and the turnaround; unknown, before an
+// empty request has. The engine's first frame after the submission keeps that bound, and with
+// nothing else going on it starts exactly there when the backoff draws no slot.
+TEST(XbeeSerial, SubmissionOfAKnownSizePromisesItsSerialTime) {
+  const auto cfgs = two_stations(kBaud);
+  const TimeNs at = 1'000'000;
+  const std::size_t n = 88;
+  Station idle(cfgs[0], 0);
+  const TimeNs known = idle.promise_shape(at, kNever, n).own.uplink_ns;
+  EXPECT_EQ(known,
+            at + static_cast<TimeNs>(kTx16Overhead + n) * kOctet115k_ns + kCcaPlusTurnaround_ns);
+  EXPECT_EQ(idle.promise_shape(at, kNever).own.uplink_ns,
+            at + static_cast<TimeNs>(kTx16Overhead) * kOctet115k_ns + kCcaPlusTurnaround_ns);
+  int exact = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    StationConfig c = cfgs[0];
+    c.seed = seed;
+    Station st(c, 0);
+    Recorder rec;
+    ASSERT_TRUE(st.submit_uplink(at, std::vector<std::uint8_t>(n, 0x5A)));
+    run_alone(st, rec, at + 50'000'000);
+    ASSERT_FALSE(rec.frames.empty());
+    EXPECT_GE(rec.frames.front().start_ns, known) << "seed " << seed;
+    exact += rec.frames.front().start_ns == known;
+  }
+  // macMinBE 3: no backoff slot with probability 1/8 (802.15.4-2006 7.5.1.4).
+  EXPECT_GT(exact, 0) << "the bound is never reached: it may be too low to be useful";
+}
+
 }  // namespace
 }  // namespace ridanet::relay
