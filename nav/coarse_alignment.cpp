@@ -40,6 +40,7 @@ CoarseAlignment coarse_align(std::span<const ImuMeasurement> window, double decl
   out.mean_gyro_radps /= n;
   out.mean_accel_mps2 /= n;
   mag /= n;
+  out.mean_mag_ut = mag;
   out.samples_used = window.size();
   // A static IMU reads ~9.8 m/s^2; below 1 m/s^2 the data is not accelerometer output in m/s^2.
   if (out.mean_accel_mps2.norm() < 1.0) {

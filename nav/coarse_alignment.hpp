@@ -24,6 +24,7 @@ struct CoarseAlignment {
   EulerAngles attitude;
   Eigen::Vector3d mean_gyro_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d mean_accel_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_mag_ut = Eigen::Vector3d::Zero();
   std::size_t samples_used = 0;
 };
 

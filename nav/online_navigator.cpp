@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "nav/alignment_covariance.hpp"
 #include "nav/coarse_alignment.hpp"
 #include "nav/earth.hpp"
 #include "nav/error_state_feedback.hpp"
@@ -190,16 +191,61 @@ void OnlineNavigator::align(std::uint64_t time_ns) {
   s0.lon_rad = config_.lon_rad;
   s0.height_m = config_.height_m;
   mech_.emplace(s0, MechanizationOptions{.hold_height = true, .compensated_increments = true});
-  // Levelling leaves the tilt correlated with the accelerometer bias (the offline Navigator's
-  // prior too), and the stop's first estimate is the aligned attitude.
-  level_tilt_covariance(filter_, s0.q_nb.toRotationMatrix(),
-                        earth::normal_gravity_mps2(config_.lat_rad, config_.height_m),
-                        config_.noise.accel_vrw_mps_per_sqrt_s, alignment_time_s_);
+  // Levelling leaves the tilt correlated with the accelerometer bias, and the magnetic heading
+  // inherits that tilt amplified by tan(dip): the prior is the alignment's own error budget.
+  // The stop's first estimate is the aligned attitude.
+  if (config_.alignment_heading_budget) {
+    set_alignment_covariance(filter_, alignment_prior(ca));
+  } else {
+    level_tilt_covariance(filter_, s0.q_nb.toRotationMatrix(),
+                          earth::normal_gravity_mps2(config_.lat_rad, config_.height_m),
+                          config_.noise.accel_vrw_mps_per_sqrt_s, alignment_time_s_);
+  }
   stop_lin_.begin(s0.q_nb.toRotationMatrix(), last_encoder_.value_or(0.0));
   first_estimate_pending_ = false;
+  alignment_field_h_ut_.reset();
+  if (config_.alignment_heading_budget && config_.relevel_alignment_heading &&
+      !config_.initial_azimuth_rad) {
+    alignment_field_h_ut_ =
+        Eigen::AngleAxisd(last_encoder_.value_or(0.0), Eigen::Vector3d::UnitZ()) * ca.mean_mag_ut;
+  }
   alignment_.clear();
   alignment_.shrink_to_fit();
   ref_pending_ = true;
+}
+
+AlignmentCovariance OnlineNavigator::alignment_prior(const CoarseAlignment& ca) const {
+  AlignmentErrorSources src;
+  src.accel_noise_mps2 = alignment_time_s_ > 0.0
+                             ? config_.noise.accel_vrw_mps_per_sqrt_s / std::sqrt(alignment_time_s_)
+                             : 0.0;
+  if (config_.initial_azimuth_rad) {
+    src.given_azimuth_sigma_rad = config_.sigma0.azimuth_rad;
+  } else if (config_.magnetometer) {
+    src.magnetometer = config_.magnetometer->sensor;
+    src.declination_sigma_rad = config_.magnetometer->reference.sigma.declination_rad;
+  } else {
+    src.magnetometer = config_.alignment_magnetometer;
+    const Eigen::Vector3d b_n = quat_from_euler(ca.attitude).toRotationMatrix() * ca.mean_mag_ut;
+    src.declination_sigma_rad =
+        config_.alignment_declination_sigma_rad
+            ? *config_.alignment_declination_sigma_rad
+            : reference_sigma(config_.alignment_reference, std::hypot(b_n.x(), b_n.y()))
+                  .declination_rad;
+  }
+  // Re-levelling takes the levelling map's second-order term out of the heading error as the
+  // spin makes the tilt known; then its heading share is not claimed (about 2 % of the
+  // Memsense's initial heading variance in the 30 deg hole: the linear term dominates; in a stop
+  // without spin it stays in the error unclaimed). Its tilt share is claimed: small as it is
+  // (0.03 deg, ADIS16488A), without it the prior ties tilt to bias more tightly than levelling
+  // does, and a ZUPT-only stop's tilt NEES goes from 1.3 to 3.8-4.3.
+  src.heading_second_order = !(config_.relevel_alignment_heading && !config_.initial_azimuth_rad);
+  src.magnetometer_samples = static_cast<std::size_t>(
+      std::max<long long>(1, std::llround(alignment_time_s_ * config_.sensor_rate_hz)));
+  const AlignmentJacobians j = alignment_jacobians(
+      ca.mean_accel_mps2, ca.mean_mag_ut, config_.declination_rad, config_.initial_azimuth_rad);
+  return alignment_covariance(j, ca.mean_mag_ut, filter_.p().block<3, 3>(kAccelBias, kAccelBias),
+                              src);
 }
 
 void OnlineNavigator::establish_reference(const std::optional<double>& encoder_rad) {
@@ -212,6 +258,23 @@ void OnlineNavigator::establish_reference(const std::optional<double>& encoder_r
 void OnlineNavigator::feed_back() {
   feed_back_error_state(filter_, mech_->mutable_state(), {accel_bias_, gyro_bias_, gyro_scale_z_},
                         encoder_ref_);
+}
+
+void OnlineNavigator::relevel_heading(std::optional<double> encoder_rad) {
+  if (!alignment_field_h_ut_) return;
+  NavState& st = mech_->mutable_state();
+  const Eigen::Matrix3d c_nh =
+      st.q_nb.toRotationMatrix() *
+      Eigen::AngleAxisd(encoder_rad.value_or(last_encoder_.value_or(0.0)), Eigen::Vector3d::UnitZ())
+          .toRotationMatrix()
+          .transpose();
+  const Eigen::Vector3d b_n = c_nh * *alignment_field_h_ut_;
+  // Heading of the field in the estimated frame minus the reference's: eps_D - tan(I) (...)
+  // (nav/magnetic_survey.hpp), zero right after the alignment.
+  const double y = wrap_pi(std::atan2(b_n.y(), b_n.x()) - config_.declination_rad);
+  const Eigen::Vector3d turn(0.0, 0.0, y);
+  st.q_nb = (quat_from_rotvec(-turn) * st.q_nb).normalized();
+  if (encoder_ref_.established()) encoder_ref_.correct(encoder_ref_.spin_axis_ned().dot(turn));
 }
 
 OnlineSurvey OnlineNavigator::snapshot(std::uint64_t time_ns) const {
@@ -288,6 +351,7 @@ std::optional<OnlineSurvey> OnlineNavigator::close_stop() {
   mag_taken_this_stop_ = false;
   non_quiet_run_ = 0;
   ref_valid_ = false;  // the housing moves with the string from here on
+  alignment_field_h_ut_.reset();
   ref_pending_ = false;
   stop_lin_.end();
   first_estimate_pending_ = false;
@@ -511,6 +575,13 @@ OnlineStep OnlineNavigator::push(const OnlineSample& s) {
   }
   if (any) feed_back();
   if (in_stop_) magnetometer_step(s, stopped && spinning, gap, encoder_rate);
+  // The magnetometer survey (if any) supersedes the alignment's field.
+  if (mag_taken_this_stop_) alignment_field_h_ut_.reset();
+  // Only while spinning: the spin separates tilt from accelerometer bias, so the tilt the
+  // heading is re-levelled with is the better estimate. In a static stop it is not (ZUPTs see
+  // tilt and bias only together): re-levelling there ties the heading to a tilt estimate the
+  // filter has not separated (ADIS16488A ZUPT-only stop: tilt NEES 4.1, heading 0.07).
+  if (any && stopped && spinning) relevel_heading(s.encoder_rad);
   if (stopped) last_quiet_ = snapshot(s.time_ns);
 
   if (stopped && quiet == Quiet::kStatic && config_.request_rotation && !requested_this_stop_ &&

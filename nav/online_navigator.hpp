@@ -45,7 +45,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "nav/alignment_covariance.hpp"
 #include "nav/attitude.hpp"
+#include "nav/coarse_alignment.hpp"
 #include "nav/error_state_filter.hpp"
 #include "nav/hole_direction.hpp"
 #include "nav/imu_measurement.hpp"
@@ -98,6 +100,25 @@ struct OnlineNavigatorConfig {
   // there were: the capsule's sensor rate (thesis §3.1: 150 Hz) times the interval.
   std::optional<MagnetometerAiding> magnetometer;
   double sensor_rate_hz = 150.0;
+  // The coarse alignment's heading error budget (nav/alignment_covariance.hpp): the attitude
+  // prior follows from the levelling tilt (correlated with the accelerometer bias), and when the
+  // azimuth comes from the magnetometer, from its errors and the declination's -- here the
+  // sensor residuals (ISCWSA MWD; noise_ut per sample, set from the preset) and the reference
+  // model whose declination sigma applies at the measured horizontal field. With `magnetometer`
+  // set, its sensor and reference sigmas are used (one budget for the alignment and the
+  // survey). false: the levelling tilt prior and an independent sigma0.azimuth_rad (before).
+  bool alignment_heading_budget = true;
+  SurveySensorSigma alignment_magnetometer;
+  MagneticReferenceModel alignment_reference = MagneticReferenceModel::kWmm;
+  std::optional<double> alignment_declination_sigma_rad;  // overrides alignment_reference's
+  // In the stop of the alignment the housing holds still, so the window's field, de-rotated
+  // into the housing frame with the encoder, is still what the magnetometer would read: after
+  // every update of that stop the heading is re-levelled -- the magnetic heading recomputed
+  // with the filter's current tilt (nav/alignment_covariance.hpp: the prior's linear correlation
+  // re-evaluated at the better estimate, as an iterated EKF re-linearizes; P unchanged). Without
+  // it the Memsense's 5-15 deg initial heading errors leave a second-order residual the filter
+  // does not claim. Needs alignment_heading_budget and a magnetometer heading.
+  bool relevel_alignment_heading = true;
   FilterNoise noise;
   InitialSigma sigma0;
 };
@@ -209,8 +230,13 @@ class OnlineNavigator {
                  bool at_stop, bool rotating, std::optional<double> encoder_start_rad,
                  std::optional<double> encoder_end_rad);
   void align(std::uint64_t time_ns);
+  // The attitude prior of the coarse alignment ca (nav/alignment_covariance.hpp).
+  AlignmentCovariance alignment_prior(const CoarseAlignment& ca) const;
   void establish_reference(const std::optional<double>& encoder_rad);
   void feed_back();
+  // relevel_alignment_heading: turns the attitude (and the encoder reference) about the
+  // vertical so that the alignment field points to the reference declination.
+  void relevel_heading(std::optional<double> encoder_rad);
   // Adds this interval to the stop's rotation survey and takes the survey when it is due.
   void magnetometer_step(const OnlineSample& s, bool spinning, bool gap,
                          std::optional<double> encoder_rate);
@@ -249,6 +275,8 @@ class OnlineNavigator {
 
   std::vector<ImuMeasurement> alignment_;
   double alignment_time_s_ = 0.0;
+  // The alignment window's mean field in the housing frame, while that stop lasts.
+  std::optional<Eigen::Vector3d> alignment_field_h_ut_;
 
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();

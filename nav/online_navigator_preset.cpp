@@ -13,6 +13,9 @@ void apply_sensor_preset(OnlineNavigatorConfig& cfg, const ImuPreset& preset) {
   const ImuErrorParams params = imu_error_params(preset);
   cfg.noise = filter_noise_for(params, 1.0 / kThesisSampleRate_hz);
   cfg.sigma0 = initial_sigma_for(params, cfg.sigma0.azimuth_rad);
+  // The coarse alignment's magnetometer noise (as in site_magnetometer_aiding).
+  cfg.alignment_magnetometer.noise_ut =
+      preset.mag_noise_ut > 0.0 ? preset.mag_noise_ut : adis16488a_preset().mag_noise_ut;
 }
 
 MagnetometerAiding site_magnetometer_aiding(const OnlineNavigatorConfig& cfg,

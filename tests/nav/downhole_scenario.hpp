@@ -16,6 +16,8 @@
 #include "nav/encoder_model.hpp"
 #include "nav/hole_direction.hpp"
 #include "nav/increment_integrator.hpp"
+#include "nav/magnetic_reference.hpp"
+#include "nav/magnetic_survey.hpp"
 #include "nav/monte_carlo.hpp"
 #include "nav/online_navigator.hpp"
 
@@ -42,6 +44,10 @@ struct Scenario {
   int samples_per_output = 30;  // 5 Hz
   // The field the capsule's magnetometer reads (unset: scenario_field()).
   std::optional<Eigen::Vector3d> field_ned_ut;
+  // Draw the magnetometer's errors and the navigator's declination error from the sources the
+  // navigator's alignment budget claims (ISCWSA MWD residuals, WMM declination sigma): the
+  // capsule's magnetometer otherwise has noise only and the navigator the true declination.
+  bool magnetometer_errors = false;
   OnlineNavigatorConfig nav;  // lat/height/decl/noise filled in by make_config()
 };
 
@@ -73,14 +79,48 @@ inline MagnetometerConfig scenario_field() {
   return m;
 }
 
+// The scenario's magnetometer errors (Scenario::magnetometer_errors), one draw per seed.
+struct MagnetometerDraw {
+  Eigen::Vector3d hard_iron_ut = Eigen::Vector3d::Zero();
+  Eigen::Vector3d scale = Eigen::Vector3d::Zero();  // soft iron I + diag(scale)
+  double axial_ut = 0.0;
+  double declination_error_rad = 0.0;  // navigator's reference minus the field's
+};
+
+inline MagnetometerDraw magnetometer_draw(const Scenario& sc) {
+  MagnetometerDraw d;
+  if (!sc.magnetometer_errors) return d;
+  std::mt19937_64 rng(sc.seed * 0x9E3779B97F4A7C15ULL + 0x3A6);
+  std::normal_distribution<double> n;
+  const SurveySensorSigma s;
+  for (int k = 0; k < 3; ++k) d.hard_iron_ut(k) = s.bias_ut * n(rng);
+  for (int k = 0; k < 3; ++k) d.scale(k) = s.scale * n(rng);
+  d.axial_ut = s.axial_ut * n(rng);
+  const FieldElements f = field_elements(sc.field_ned_ut.value_or(scenario_field().field_ned_ut));
+  d.declination_error_rad =
+      reference_sigma(MagneticReferenceModel::kWmm, f.total_ut * std::cos(f.dip_rad))
+          .declination_rad *
+      n(rng);
+  return d;
+}
+
 inline OnlineNavigatorConfig make_config(const Scenario& sc) {
   OnlineNavigatorConfig c = sc.nav;
   c.lat_rad = sc.lat_rad;
   c.height_m = sc.height_m;
-  c.declination_rad = 14.7666 * std::numbers::pi / 180.0;
+  c.declination_rad =
+      14.7666 * std::numbers::pi / 180.0 + magnetometer_draw(sc).declination_error_rad;
   const ImuErrorParams e = imu_error_params(sc.preset);
   c.noise = filter_noise_for(e, 1.0 / 150.0);
   c.sigma0 = initial_sigma_for(e, 2.0 * std::numbers::pi / 180.0);
+  // What the scenario's magnetometer has: noise only, unless magnetometer_errors.
+  c.alignment_magnetometer.noise_ut = sc.sensor_errors ? sc.preset.mag_noise_ut : 0.0;
+  if (!sc.magnetometer_errors) {
+    c.alignment_magnetometer.bias_ut = 0.0;
+    c.alignment_magnetometer.scale = 0.0;
+    c.alignment_magnetometer.axial_ut = 0.0;
+    c.alignment_declination_sigma_rad = 0.0;
+  }
   return c;
 }
 
@@ -97,6 +137,12 @@ inline ScenarioRun run_scenario(const Scenario& sc) {
   if (sc.sensor_errors) {
     cc.magnetometer->params.noise_ut = sc.preset.mag_noise_ut;
     cc.magnetometer->params.lsb_ut = sc.preset.mag_lsb_ut;
+  }
+  if (sc.magnetometer_errors) {
+    const MagnetometerDraw d = magnetometer_draw(sc);
+    cc.magnetometer->params.hard_iron_ut = d.hard_iron_ut;
+    cc.magnetometer->params.soft_iron = (Eigen::Vector3d::Ones() + d.scale).asDiagonal();
+    cc.magnetometer->params.axial_interference_ut = d.axial_ut;
   }
   cc.seed = sc.seed;
   CapsuleSensor sensor(cc);

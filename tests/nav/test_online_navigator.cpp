@@ -209,6 +209,7 @@ Eigen::Vector3d zupt_stop_attitude_nees(bool shared_stop_linearization, int runs
     sc.nav.rida_request_after_static_s = 60.0;  // run_scenario stops 30 s after this
     sc.nav.linearize_at_rest = shared_stop_linearization;
     sc.nav.first_estimate_attitude = shared_stop_linearization;
+    sc.magnetometer_errors = true;
     const test::ScenarioRun run = test::run_scenario(sc);
     std::size_t last = run.modes.size();
     for (std::size_t i = 0; i < run.modes.size(); ++i) {
@@ -226,11 +227,14 @@ Eigen::Vector3d zupt_stop_attitude_nees(bool shared_stop_linearization, int runs
 // Mean per-axis attitude NEES at the last R-IDA sample of a stop with rotation: Memsense (no
 // accelerometer misalignment or scale spread, whose product with the gravity an inclined spin
 // turns is a separate open fault) in the 30 deg hole, 30 s alignment, then the R-IDA spin.
-Eigen::Vector3d rida_stop_attitude_nees(int runs) {
+// heading_budget false: the navigator before the alignment budget (independent 2 deg heading).
+Eigen::Vector3d rida_stop_attitude_nees(int runs, bool heading_budget = true) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int k = 0; k < runs; ++k) {
     test::Scenario sc = base_scenario(memsense_preset(), true);
     sc.seed = 200 + static_cast<std::uint64_t>(k);
+    sc.magnetometer_errors = true;
+    sc.nav.alignment_heading_budget = heading_budget;
     const test::ScenarioRun run = test::run_scenario(sc);
     std::size_t last = run.modes.size();
     for (std::size_t i = 0; i < run.modes.size(); ++i) {
@@ -247,22 +251,70 @@ Eigen::Vector3d rida_stop_attitude_nees(int runs) {
 
 }  // namespace
 
-// OPEN FAULT, disabled in plain sight (docs/nav-results.md, navcons pass): the surface
-// navigator's R-IDA in the 30 deg hole is over-confident in azimuth. Memsense, 24 runs: att_d NEES
-// 29.6 with the encoder reference error taken about the current estimate's spin axis, 11.1 with
-// it about the reference's own axis (the shared EncoderReference fix that puts the offline
-// Monte Carlo's inclined R-IDA in band), band [0.52, 1.64]. Not diagnosed: the offline Navigator
-// on the thesis table rolled 30 deg is in band, so the difference is in the online path (the
-// drilling before the stop, 5 Hz increments, stop detection, or what the online filter does not
-// yet share, docs/nav-online.md). Enable when it passes.
-TEST(OnlineNavigator, DISABLED_RidaInAnInclinedHoleKeepsItsAzimuthConsistent) {
+// The surface navigator's R-IDA in the 30 deg hole (Memsense, 24 runs, the magnetometer's and
+// the declination's errors drawn at the budget's sigmas): the azimuth error at the end of the
+// spin is consistent. It was not (att_d NEES 11.1, docs/nav-results.md navcons2): the coarse
+// alignment's magnetic heading inherits the levelling tilt times tan(dip) = 3.3 (5-15 deg of
+// error against a 2 deg sigma), and the error stayed, as nothing in the stop observes heading.
+// With the alignment budget the prior carries that error and its correlation with the
+// accelerometer bias, the spin's estimate of the bias corrects the heading, and re-levelling
+// removes the second-order rest. The navigator before the budget must fail the band.
+TEST(OnlineNavigator, RidaInAnInclinedHoleKeepsItsAzimuthConsistent) {
   constexpr int kRuns = 24;
   const NeesBand band = nees_band(kRuns, 1, bonferroni_z(0.05, 1));
   const Eigen::Vector3d nees = rida_stop_attitude_nees(kRuns);
+  const Eigen::Vector3d before = rida_stop_attitude_nees(kRuns, false);
   std::printf(
-      "online R-IDA stop attitude NEES (N, E, D), %d runs, band [%.3f, %.3f]: %.2f %.2f %.2f\n",
-      kRuns, band.low, band.high, nees(0), nees(1), nees(2));
+      "online R-IDA stop attitude NEES (N, E, D), %d runs, band [%.3f, %.3f]: %.2f %.2f %.2f; "
+      "independent 2 deg heading prior: %.2f %.2f %.2f\n",
+      kRuns, band.low, band.high, nees(0), nees(1), nees(2), before(0), before(1), before(2));
   EXPECT_TRUE(band.contains(nees(2))) << nees(2);
+  EXPECT_GT(before(2), band.high);
+}
+
+// Issue 12, the coarse alignment's heading sigma: over 48 seeds in the 30 deg hole the
+// normalised initial azimuth error (eps_D / sigma against the simulation's truth, at the first
+// aligned sample) has the chi-square(1) mean its sigma claims, for the Memsense (30 mg
+// accelerometer bias: tilt-dominated) and the ADIS16488A (16 mg; the magnetometer and the WMM
+// declination matter more), with the magnetometer's and the declination's errors drawn at the
+// budget's sigmas (ISCWSA MWD, WMM). The independent 2 deg of before is outside the band.
+Eigen::Vector2d initial_heading_nees(const ImuPreset& preset, int runs) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (int k = 0; k < runs; ++k) {
+    for (int v = 0; v < 2; ++v) {
+      test::Scenario sc = base_scenario(preset, true);
+      sc.seed = 300 + static_cast<std::uint64_t>(k);
+      sc.magnetometer_errors = true;
+      sc.nav.alignment_heading_budget = v == 0;
+      sc.nav.request_rotation = false;
+      sc.nav.rida_request_after_static_s = 35.0;
+      const test::ScenarioRun run = test::run_scenario(sc);
+      std::size_t first = run.outputs.size();
+      for (std::size_t i = 0; i < run.outputs.size() && first == run.outputs.size(); ++i) {
+        if (run.outputs[i].aligned) first = i;
+      }
+      EXPECT_LT(first, run.outputs.size()) << "seed " << sc.seed << ": not aligned";
+      if (first == run.outputs.size()) continue;
+      const OnlineOutput& o = run.outputs[first];
+      const double e = rotvec_from_quat(o.q_nb * run.truth[first].conjugate())(2);
+      sum(v) += e * e / (o.tilt_sigma_rad(2) * o.tilt_sigma_rad(2));
+    }
+  }
+  return sum / runs;
+}
+
+TEST(OnlineNavigator, CoarseAlignmentHeadingSigmaIsHonestInAnInclinedHole) {
+  constexpr int kRuns = 48;
+  const NeesBand band = nees_band(kRuns, 1, bonferroni_z(0.05, 2));
+  for (const ImuPreset& p : {memsense_preset(), adis16488a_preset()}) {
+    const Eigen::Vector2d nees = initial_heading_nees(p, kRuns);
+    std::printf(
+        "%s initial azimuth NEES, %d runs, band [%.3f, %.3f]: budget %.2f, independent 2 deg "
+        "%.2f\n",
+        p.name.c_str(), kRuns, band.low, band.high, nees(0), nees(1));
+    EXPECT_TRUE(band.contains(nees(0))) << p.name << ": " << nees(0);
+    EXPECT_GT(nees(1), band.high) << p.name;
+  }
 }
 
 // The online navigator runs the offline Navigator's stop linearization (nav/stop_linearization:
