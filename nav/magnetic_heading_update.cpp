@@ -11,7 +11,8 @@ namespace ridanet::nav {
 
 MagneticSurveyResult apply_magnetic_survey(ErrorStateFilter& filter, const Eigen::Matrix3d& c_nb,
                                            double encoder_rad, const RotationSurvey& survey,
-                                           const MagnetometerAiding& ma, double time_s) {
+                                           const MagnetometerAiding& ma, double time_s,
+                                           bool update_heading) {
   const Eigen::Matrix3d c_nh =
       c_nb *
       Eigen::AngleAxisd(encoder_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose();
@@ -27,7 +28,7 @@ MagneticSurveyResult apply_magnetic_survey(ErrorStateFilter& filter, const Eigen
   r.quality = check_survey_quality(m_h, c_nh, ma.reference, ma.sensor, survey.samples(), tilt_sigma,
                                    ma.qc_sigmas);
   r.heading = survey_heading(m_h, c_nh, ma.reference, ma.sensor, survey.samples(), c_nb.col(2));
-  if (!r.quality.passed()) return r;
+  if (!r.quality.passed() || !update_heading) return r;
   Eigen::Matrix<double, 1, kStateCount> h = Eigen::Matrix<double, 1, kStateCount>::Zero();
   h.block<1, 3>(0, kAttitude) = r.heading.h_attitude.transpose();
   Eigen::Matrix<double, 1, 1> y, rr;

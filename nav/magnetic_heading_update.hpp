@@ -34,8 +34,10 @@ struct MagneticSurveyResult {
 // c_nb: the INS attitude now; encoder_rad: the capsule angle vs the housing now (C_hb =
 // Rz(encoder)). Updates `filter` when the survey passes (the caller feeds the error state
 // back when result.applied).
+// update_heading false: the quality check only (nothing is attempted).
 MagneticSurveyResult apply_magnetic_survey(ErrorStateFilter& filter, const Eigen::Matrix3d& c_nb,
                                            double encoder_rad, const RotationSurvey& survey,
-                                           const MagnetometerAiding& aiding, double time_s);
+                                           const MagnetometerAiding& aiding, double time_s,
+                                           bool update_heading = true);
 
 }  // namespace ridanet::nav

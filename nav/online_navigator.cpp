@@ -324,9 +324,16 @@ void OnlineNavigator::magnetometer_step(const OnlineSample& s, bool spinning, bo
   const MagnetometerAiding& ma = *config_.magnetometer;
   if (mag_survey_s_ < ma.survey_s - 1e-9 || mag_survey_.revolutions() < 1.0) return;
   mag_done_this_stop_ = true;
+  // In the stop of the alignment the heading already is this field's (the alignment window's,
+  // re-levelled): the survey reads it again with the same reference declination, whose error
+  // (WMM: 0.43 deg at the lab) dominates both. A second update would count that error twice
+  // (Monte Carlo of the 30 deg hole, ADIS16488A, 48 runs x 3 seed sets: heading NEES 1.6-2.4,
+  // sigma 0.42 deg against 0.61 deg without it, the same error). There the survey is checked,
+  // not applied; in later stops it is the heading update.
+  const bool update_heading = !alignment_field_h_ut_;
   const MagneticSurveyResult res =
       apply_magnetic_survey(filter_, mech_->state().q_nb.toRotationMatrix(), *s.encoder_rad,
-                            mag_survey_, ma, ns_to_s(s.time_ns));
+                            mag_survey_, ma, ns_to_s(s.time_ns), update_heading);
   ++counters_.magnetic_surveys;
   if (!res.quality.passed()) ++counters_.magnetic_flagged;
   if (res.attempted) {
@@ -575,8 +582,6 @@ OnlineStep OnlineNavigator::push(const OnlineSample& s) {
   }
   if (any) feed_back();
   if (in_stop_) magnetometer_step(s, stopped && spinning, gap, encoder_rate);
-  // The magnetometer survey (if any) supersedes the alignment's field.
-  if (mag_taken_this_stop_) alignment_field_h_ut_.reset();
   // Only while spinning: the spin separates tilt from accelerometer bias, so the tilt the
   // heading is re-levelled with is the better estimate. In a static stop it is not (ZUPTs see
   // tilt and bias only together): re-levelling there ties the heading to a tilt estimate the

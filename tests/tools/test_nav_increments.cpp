@@ -13,11 +13,15 @@
 #include <sstream>
 #include <string>
 
+#include <fmt/format.h>
+
+#include "nav/attitude.hpp"
 #include "nav/imu_simulator.hpp"
 #include "nav/increment_csv.hpp"
 #include "nav/magnetometer_model.hpp"
 #include "nav/monte_carlo.hpp"
 #include "nav/online_navigator.hpp"
+#include "nav/online_navigator_preset.hpp"
 #include "tests/nav/downhole_scenario.hpp"
 #include "tests/support/cli_run.hpp"
 
@@ -69,9 +73,7 @@ TEST(NavIncrements, CsvRoundTripsAndTheCliMatchesTheOnlineNavigator) {
   cfg.alignment_s = 30.0;
   cfg.rida_request_after_static_s = 40.0;
   cfg.rida_duration_s = 60.0;
-  const ImuErrorParams params = imu_error_params(adis16488a_preset());
-  cfg.noise = filter_noise_for(params, 1.0 / kThesisSampleRate_hz);
-  cfg.sigma0 = initial_sigma_for(params, cfg.sigma0.azimuth_rad);
+  apply_sensor_preset(cfg, adis16488a_preset());
   OnlineNavigator nav(cfg);
   for (const OnlineSample& s : run.delivered) nav.push(s);
   nav.finish();
@@ -108,8 +110,11 @@ TEST(NavIncrements, CsvRoundTripsAndTheCliMatchesTheOnlineNavigator) {
 
 // --aiding rida+mag: the navigator process' magnetometer configuration (site_magnetometer_aiding:
 // the lab's field as reference, WMM uncertainty) over a stop whose capsule reads that field.
-// The survey is taken during the rotation, passes the field-quality check, and the hole azimuth
-// it leaves is within 3 sigma of the scenario's 70 deg, with a sigma below the gyro-only one.
+// From a given heading (--azimuth-deg, 2 deg sigma, no magnetometer heading yet) the survey is
+// taken during the rotation, passes the field-quality check, and the hole azimuth it leaves is
+// within 3 sigma of the scenario's 70 deg, with a sigma below half the gyro-only one. With the
+// coarse alignment's magnetometer heading instead, the survey of that same stop is checked but
+// not applied (its declination error is the alignment's: online_navigator.cpp).
 TEST(NavIncrements, MagnetometerAidingTakesOneSurveyAndPullsTheAzimuthToTheTruth) {
   test::Scenario sc;
   sc.preset = adis16488a_preset();
@@ -131,19 +136,33 @@ TEST(NavIncrements, MagnetometerAidingTakesOneSurveyAndPullsTheAzimuthToTheTruth
       write_increment_csv_row(f, i + 1, run.delivered[i]);
     }
   }
+  // The scenario's body-x azimuth at the stop is not 70 deg (that is the hole's): the given
+  // heading is the true one at the aligned sample.
+  std::size_t first = 0;
+  while (first < run.outputs.size() && !run.outputs[first].aligned) ++first;
+  ASSERT_LT(first, run.outputs.size());
+  const double given_deg = euler_from_quat(run.truth[first]).azimuth_rad * kRadToDeg;
   const std::string flags =
       " --format increments --json --quiet --imu adis16488a --alignment-s 30 "
       "--rida-request-after-s 40 --rida-duration-s 60";
-  const test_support::CliRun plain = test_support::run_ridanet("nav " + path + flags);
-  const test_support::CliRun mag =
+  const std::string given = fmt::format(" --azimuth-deg {:.9f}", given_deg);
+  const test_support::CliRun plain = test_support::run_ridanet("nav " + path + flags + given);
+  const test_support::CliRun mag = test_support::run_ridanet(
+      "nav " + path + flags + given + " --aiding rida+mag --mag-reference wmm");
+  const test_support::CliRun aligned_mag =
       test_support::run_ridanet("nav " + path + flags + " --aiding rida+mag --mag-reference wmm");
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   ASSERT_EQ(mag.exit_code, 0) << mag.err;
+  ASSERT_EQ(aligned_mag.exit_code, 0) << aligned_mag.err;
   const nlohmann::json jp = nlohmann::json::parse(plain.out);
   const nlohmann::json jm = nlohmann::json::parse(mag.out);
+  const nlohmann::json ja = nlohmann::json::parse(aligned_mag.out);
   EXPECT_EQ(jp["counters"]["magnetic_surveys"].get<std::size_t>(), 0u);
   EXPECT_EQ(jm["counters"]["magnetic_surveys"].get<std::size_t>(), 1u);
   EXPECT_EQ(jm["counters"]["magnetic_applied"].get<std::size_t>(), 1u);
+  EXPECT_EQ(ja["counters"]["magnetic_surveys"].get<std::size_t>(), 1u);
+  EXPECT_EQ(ja["counters"]["magnetic_applied"].get<std::size_t>(), 0u);
+  EXPECT_EQ(ja["counters"]["magnetic_flagged"].get<std::size_t>(), 0u);
   ASSERT_EQ(jm["surveys"].size(), 1u);
   const nlohmann::json& v = jm["surveys"][0];
   ASSERT_TRUE(v.contains("magnetometer"));
@@ -151,8 +170,12 @@ TEST(NavIncrements, MagnetometerAidingTakesOneSurveyAndPullsTheAzimuthToTheTruth
   EXPECT_GE(v["magnetometer"]["revolutions"].get<double>(), 20.0);
   const double az = v["azimuth_deg"].get<double>(), sig = v["azimuth_sigma_deg"].get<double>();
   const double sig_plain = jp["surveys"][0]["azimuth_sigma_deg"].get<double>();
-  std::printf("hole azimuth: rida %.3f +- %.3f deg, rida+mag %.3f +- %.3f deg (truth 70)\n",
-              jp["surveys"][0]["azimuth_deg"].get<double>(), sig_plain, az, sig);
+  std::printf(
+      "hole azimuth: rida %.3f +- %.3f deg, rida+mag %.3f +- %.3f deg, magnetic alignment "
+      "%.3f +- %.3f deg (truth 70)\n",
+      jp["surveys"][0]["azimuth_deg"].get<double>(), sig_plain, az, sig,
+      ja["surveys"][0]["azimuth_deg"].get<double>(),
+      ja["surveys"][0]["azimuth_sigma_deg"].get<double>());
   EXPECT_LT(std::abs(az - 70.0), 3.0 * sig);
   EXPECT_LT(sig, 0.5 * sig_plain);
 }
