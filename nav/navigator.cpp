@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "nav/alignment_covariance.hpp"
 #include "nav/coarse_alignment.hpp"
 #include "nav/error_state_feedback.hpp"
 #include "nav/zupt_update.hpp"
@@ -195,11 +196,33 @@ void Navigator::finish_alignment() {
   s0.height_m = config_.height_m;
   mech_.emplace(s0, config_.mechanization);
   stop_lin_.begin(s0.q_nb.toRotationMatrix(), last_encoder_.value_or(0.0));
-  if (!config_.initial_q_nb) {
+  const double window_s = static_cast<double>(ca.samples_used) * nominal_dt_s_;
+  if (!config_.initial_q_nb && !config_.initial_azimuth_rad && config_.alignment_heading_budget) {
+    // The magnetic heading inherits the levelling tilt times tan(dip): the alignment's own
+    // error budget (the OnlineNavigator's; no re-levelling here, so its second-order term too).
+    AlignmentErrorSources src;
+    src.accel_noise_mps2 =
+        window_s > 0.0 ? config_.noise.accel_vrw_mps_per_sqrt_s / std::sqrt(window_s) : 0.0;
+    src.magnetometer_samples = ca.samples_used;
+    if (config_.magnetometer) {
+      src.magnetometer = config_.magnetometer->sensor;
+      src.declination_sigma_rad = config_.magnetometer->reference.sigma.declination_rad;
+    } else {
+      src.magnetometer = config_.alignment_magnetometer;
+      const Eigen::Vector3d b_n = s0.q_nb.toRotationMatrix() * ca.mean_mag_ut;
+      src.declination_sigma_rad =
+          reference_sigma(config_.alignment_reference, std::hypot(b_n.x(), b_n.y()))
+              .declination_rad;
+    }
+    const AlignmentJacobians j = alignment_jacobians(ca.mean_accel_mps2, ca.mean_mag_ut,
+                                                     config_.declination_rad, std::nullopt);
+    set_alignment_covariance(
+        filter_, alignment_covariance(j, ca.mean_mag_ut,
+                                      filter_.p().block<3, 3>(kAccelBias, kAccelBias), src));
+  } else if (!config_.initial_q_nb) {
     level_tilt_covariance(filter_, s0.q_nb.toRotationMatrix(),
                           gravity_ned_mps2(config_.lat_rad, config_.height_m).z(),
-                          config_.noise.accel_vrw_mps_per_sqrt_s,
-                          static_cast<double>(ca.samples_used) * nominal_dt_s_);
+                          config_.noise.accel_vrw_mps_per_sqrt_s, window_s);
   }
   alignment_.clear();
   alignment_.shrink_to_fit();

@@ -87,6 +87,15 @@ struct NavigatorConfig {
   // Jacobians, Huang, Mourikis & Roumeliotis, IJRR 29(5) 2010). false: the current estimate.
   bool first_estimate_attitude = true;
   std::optional<MagnetometerAiding> magnetometer;  // unset: no magnetometer updates
+  // When the coarse alignment's azimuth is the magnetometer's (no initial_azimuth_rad /
+  // initial_q_nb): its error budget is the attitude prior (nav/alignment_covariance.hpp, as the
+  // OnlineNavigator's; sigma0.azimuth_rad is then not used): the sensor residuals (ISCWSA MWD,
+  // noise_ut per sample) and the declination sigma of alignment_reference at the measured
+  // horizontal field, or of `magnetometer`'s reference when set. false: the levelling tilt prior
+  // and an independent sigma0.azimuth_rad (before).
+  bool alignment_heading_budget = true;
+  SurveySensorSigma alignment_magnetometer;
+  MagneticReferenceModel alignment_reference = MagneticReferenceModel::kWmm;
   FilterNoise noise;
   InitialSigma sigma0;
   MechanizationOptions mechanization{.hold_height = true};

@@ -474,6 +474,11 @@ void run_replay(const NavArgs& a) {
   const nav::ImuErrorParams params = nav::imu_error_params(preset);
   cfg.noise = nav::filter_noise_for(params, 1.0 / rate);
   cfg.sigma0 = nav::initial_sigma_for(params, cfg.sigma0.azimuth_rad);
+  // The alignment's heading budget is in uT: a ridanet record's unit. The thesis' magnetometer
+  // columns are in arbitrary units, so there the heading keeps sigma0's independent 2 deg.
+  cfg.alignment_heading_budget = rec.format == nav::RecordFormat::kRidanet;
+  cfg.alignment_magnetometer.noise_ut =
+      preset.mag_noise_ut > 0.0 ? preset.mag_noise_ut : nav::adis16488a_preset().mag_noise_ut;
 
   // R-IDA needs the encoder: from the record's column, or the commanded constant rate.
   bool have_encoder = false;
