@@ -211,8 +211,10 @@ void Navigator::finish_alignment() {
       src.magnetometer = config_.alignment_magnetometer;
       const Eigen::Vector3d b_n = s0.q_nb.toRotationMatrix() * ca.mean_mag_ut;
       src.declination_sigma_rad =
-          reference_sigma(config_.alignment_reference, std::hypot(b_n.x(), b_n.y()))
-              .declination_rad;
+          config_.alignment_declination_sigma_rad
+              ? *config_.alignment_declination_sigma_rad
+              : reference_sigma(config_.alignment_reference, std::hypot(b_n.x(), b_n.y()))
+                    .declination_rad;
     }
     const AlignmentJacobians j = alignment_jacobians(ca.mean_accel_mps2, ca.mean_mag_ut,
                                                      config_.declination_rad, std::nullopt);

@@ -96,6 +96,7 @@ struct NavigatorConfig {
   bool alignment_heading_budget = true;
   SurveySensorSigma alignment_magnetometer;
   MagneticReferenceModel alignment_reference = MagneticReferenceModel::kWmm;
+  std::optional<double> alignment_declination_sigma_rad;  // overrides alignment_reference's
   FilterNoise noise;
   InitialSigma sigma0;
   MechanizationOptions mechanization{.hold_height = true};

@@ -12,12 +12,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <random>
 #include <vector>
 
+#include "nav/consistency.hpp"
 #include "nav/encoder_model.hpp"
 #include "nav/imu_error_model.hpp"
+#include "nav/imu_simulator.hpp"
+#include "nav/monte_carlo.hpp"
 #include "nav/navigator.hpp"
 #include "nav/rida_table.hpp"
 
@@ -261,3 +265,64 @@ TEST(Navigator, OutageIsPredictionOnly) {
   // 300 epochs in 30 s, 150 of them in the outage: 150 ZUPTs (+-1 at the edges).
   EXPECT_NEAR(static_cast<double>(nav.counters().updates_accepted), 150.0, 2.0);
 }
+
+namespace ridanet::nav {
+
+namespace {
+
+// The offline Navigator with the magnetometer's coarse heading (no initial azimuth) on the
+// thesis table rolled 30 deg: over 48 seeds the initial azimuth error against the simulation's
+// truth has the chi-square(1) mean its sigma claims with the alignment budget
+// (nav/alignment_covariance.hpp; the simulated magnetometer has noise only and the declination
+// is exact, so the budget is given those), and not with the independent 2 deg of before.
+// Memsense: its 30 mg accelerometer bias levels to 1.7 deg of tilt, 5.6 deg of heading at 73 deg
+// of dip.
+Eigen::Vector2d offline_initial_heading_nees(int runs, std::uint64_t seed_base = 400) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  const ImuPreset preset = memsense_preset();
+  const ImuErrorParams params = imu_error_params(preset, CalibrationState::kCalibrated);
+  for (int k = 0; k < runs; ++k) {
+    ImuSimulationConfig sim = thesis_experiment_config(
+        preset, seed_base + static_cast<std::uint64_t>(k), 30.0 * kDegToRad);
+    sim.profile = {ProfileSegment::hold(31.0)};
+    const ImuSimulation data = simulate(sim);
+    for (int v = 0; v < 2; ++v) {
+      NavigatorConfig cfg;
+      cfg.method = AidingMethod::kZupt;
+      cfg.lat_rad = kThesisLabLatitude_deg * kDegToRad;
+      cfg.lon_rad = kThesisLabLongitude_deg * kDegToRad;
+      cfg.height_m = kThesisLabHeight_m;
+      cfg.declination_rad = kThesisDeclination_deg * kDegToRad;
+      cfg.alignment_s = 30.0;
+      cfg.noise = filter_noise_for(params, 1.0 / kThesisSampleRate_hz);
+      cfg.sigma0 = initial_sigma_for(params, 2.0 * kDegToRad);
+      cfg.alignment_heading_budget = v == 0;
+      cfg.alignment_magnetometer = {0.0, 0.0, 0.0, sim.magnetometer->params.noise_ut};
+      cfg.alignment_declination_sigma_rad = 0.0;
+      Navigator nav(cfg);
+      std::size_t i = 0;
+      for (; i < data.measurements.size() && !nav.aligned(); ++i) nav.push(data.measurements[i]);
+      EXPECT_TRUE(nav.aligned()) << "seed " << seed_base + k;
+      if (!nav.aligned()) continue;
+      const NavOutput o = nav.output();
+      const double e = rotvec_from_quat(nav.state().q_nb * data.truth[i - 1].q_nb.conjugate())(2);
+      sum(v) += e * e / (o.attitude_sigma_rad(2) * o.attitude_sigma_rad(2));
+    }
+  }
+  return sum / runs;
+}
+
+TEST(Navigator, MagnetometerCoarseHeadingSigmaIsHonestOnATiltedTable) {
+  constexpr int kRuns = 48;
+  const NeesBand band = nees_band(kRuns, 1, bonferroni_z(0.05, 1));
+  const Eigen::Vector2d nees = offline_initial_heading_nees(kRuns);
+  std::printf(
+      "offline initial azimuth NEES, %d runs, band [%.3f, %.3f]: budget %.2f, "
+      "independent 2 deg %.2f\n",
+      kRuns, band.low, band.high, nees(0), nees(1));
+  EXPECT_TRUE(band.contains(nees(0))) << nees(0);
+  EXPECT_GT(nees(1), band.high);
+}
+
+}  // namespace
+}  // namespace ridanet::nav
