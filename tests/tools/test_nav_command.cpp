@@ -90,6 +90,22 @@ TEST(NavCommand, MonteCarloJsonHasTheFixedKeys) {
   EXPECT_NE(r.err.find("run 2/2"), std::string::npos) << "progress on stderr";
 }
 
+// --azimuth-deg and --outage reach the Monte Carlo's experiment (the table's azimuth, the
+// reference outage), and a second --outage is refused.
+TEST(NavCommand, MonteCarloTakesTheTableAzimuthAndTheOutage) {
+  const RunResult r =
+      run("--monte-carlo --runs 1 --imu adis16488a --json --seed 3 --azimuth-deg 160 --outage 1:2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["experiment"]["azimuth_deg"].get<double>(), 160.0);
+  EXPECT_EQ(j["experiment"]["outage_s"][0].get<double>(), 1.0);
+  EXPECT_EQ(j["experiment"]["outage_s"][1].get<double>(), 2.0);
+  const RunResult two =
+      run("--monte-carlo --runs 1 --imu adis16488a --json --outage 1:2 --outage 3:4");
+  EXPECT_EQ(two.exit_code, 2);
+  EXPECT_NE(two.err.find("--outage"), std::string::npos) << two.err;
+}
+
 TEST(NavCommand, MonteCarloRejectsUnknownImu) {
   const RunResult r = run("--monte-carlo --runs 1 --imu gyro9000 --json");
   EXPECT_EQ(r.exit_code, 2);

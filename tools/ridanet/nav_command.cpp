@@ -156,6 +156,11 @@ void run_monte_carlo(const NavArgs& a) {
     bad_input(std::string("--mag-reference: ") + e.what());
   }
   mc.magnetometer_heading = a.aiding == "rida+mag";
+  // The table's true azimuth (thesis: 70 deg) when given.
+  if (a.azimuth_deg) mc.azimuth_deg = *a.azimuth_deg;
+  // The reference outage (thesis: 120-135 s, the rotation's first 15 s) when given.
+  if (a.outages.size() > 1) bad_input("--monte-carlo takes at most one --outage");
+  if (!a.outages.empty()) mc.outage = parse_outage(a.outages.front());
   mc.runs = a.runs;
   mc.seed = a.seed;
   mc.rotate_s = a.stop_s;
@@ -558,7 +563,8 @@ void add_nav_command(CLI::App& app) {
   cmd->add_option("--alignment-s", args->alignment_s, "Static coarse-alignment window")
       ->capture_default_str();
   cmd->add_option("--azimuth-deg", args->azimuth_deg,
-                  "Initial true azimuth instead of the magnetometer heading");
+                  "Initial true azimuth instead of the magnetometer heading (Monte Carlo: the "
+                  "table's true azimuth, default the thesis' 70)");
   cmd->add_option("--outage", args->outages,
                   "Reference outage START:END (s), prediction only; repeatable");
   cmd->add_option("--rida-rate-dps", args->rida_rate_dps,
