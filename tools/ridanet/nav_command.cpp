@@ -156,6 +156,11 @@ void run_monte_carlo(const NavArgs& a) {
     bad_input(std::string("--mag-reference: ") + e.what());
   }
   mc.magnetometer_heading = a.aiding == "rida+mag";
+  // The table's true azimuth (thesis: 70 deg) when given.
+  if (a.azimuth_deg) mc.azimuth_deg = *a.azimuth_deg;
+  // The reference outage (thesis: 120-135 s, the rotation's first 15 s) when given.
+  if (a.outages.size() > 1) bad_input("--monte-carlo takes at most one --outage");
+  if (!a.outages.empty()) mc.outage = parse_outage(a.outages.front());
   mc.runs = a.runs;
   mc.seed = a.seed;
   mc.rotate_s = a.stop_s;
@@ -474,6 +479,11 @@ void run_replay(const NavArgs& a) {
   const nav::ImuErrorParams params = nav::imu_error_params(preset);
   cfg.noise = nav::filter_noise_for(params, 1.0 / rate);
   cfg.sigma0 = nav::initial_sigma_for(params, cfg.sigma0.azimuth_rad);
+  // The alignment's heading budget is in uT: a ridanet record's unit. The thesis' magnetometer
+  // columns are in arbitrary units, so there the heading keeps sigma0's independent 2 deg.
+  cfg.alignment_heading_budget = rec.format == nav::RecordFormat::kRidanet;
+  cfg.alignment_magnetometer.noise_ut =
+      preset.mag_noise_ut > 0.0 ? preset.mag_noise_ut : nav::adis16488a_preset().mag_noise_ut;
 
   // R-IDA needs the encoder: from the record's column, or the commanded constant rate.
   bool have_encoder = false;
@@ -553,7 +563,8 @@ void add_nav_command(CLI::App& app) {
   cmd->add_option("--alignment-s", args->alignment_s, "Static coarse-alignment window")
       ->capture_default_str();
   cmd->add_option("--azimuth-deg", args->azimuth_deg,
-                  "Initial true azimuth instead of the magnetometer heading");
+                  "Initial true azimuth instead of the magnetometer heading (Monte Carlo: the "
+                  "table's true azimuth, default the thesis' 70)");
   cmd->add_option("--outage", args->outages,
                   "Reference outage START:END (s), prediction only; repeatable");
   cmd->add_option("--rida-rate-dps", args->rida_rate_dps,
