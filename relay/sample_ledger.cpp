@@ -9,6 +9,10 @@ SampleLedger::Outcome SampleLedger::on_sample(std::uint32_t sequence, TimeNs sam
     time_.resize(static_cast<std::size_t>(sequence) + 1, 0);
   }
   if (delivered_[sequence]) {
+    if (backfilled) {
+      ++redundant_backfill_;
+      return Outcome::redundant_backfill;
+    }
     ++duplicates_;
     return Outcome::duplicate;
   }
@@ -30,6 +34,7 @@ SampleLedgerStats SampleLedger::stats() const {
   s.delivered_backfill = backfill_count_;
   s.missing = s.known_sent - delivered_count_;
   s.duplicates = duplicates_;
+  s.redundant_backfill = redundant_backfill_;
   s.latency = summarise_latency(latencies_ns_);
   return s;
 }

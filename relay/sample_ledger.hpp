@@ -1,10 +1,12 @@
 // The surface's ledger of one capsule's samples, by sample sequence number, from what the
 // packets say alone (the surface does not know the source's schedule). A sequence below the
 // highest one delivered and not delivered itself is missing; the first copy of a sequence is
-// delivered, later copies are duplicates; copies that came as backfill (re-sent from the
-// capsule's log) are counted apart. So here sent (as the surface can know it: highest + 1) =
-// delivered + missing by construction — a sanity line; proof of delivery is `ridanet verify`
-// against the capsule's own log.
+// delivered, later live copies are duplicates; copies that came as backfill (re-sent from the
+// capsule's log) are counted apart, and a re-sent copy of a sample already delivered (an answer
+// to a request asked again, or to a gap the live copy filled meanwhile) is redundant, not a
+// duplicate: it was asked for, and is not delivered again. So here sent (as the surface can know
+// it: highest + 1) = delivered + missing by construction — a sanity line; proof of delivery is
+// `ridanet verify` against the capsule's own log.
 #pragma once
 
 #include <cstdint>
@@ -27,13 +29,14 @@ struct SampleLedgerStats {
   std::uint64_t delivered = 0;   // first copies, live or backfilled
   std::uint64_t delivered_backfill = 0;
   std::uint64_t missing = 0;
-  std::uint64_t duplicates = 0;
-  LatencySummary latency;  // sample time -> surface arrival, live first copies only
+  std::uint64_t duplicates = 0;          // live copies of a sample already delivered
+  std::uint64_t redundant_backfill = 0;  // re-sent copies of a sample already delivered
+  LatencySummary latency;                // sample time -> surface arrival, live first copies only
 };
 
 class SampleLedger {
  public:
-  enum class Outcome { delivered, duplicate };
+  enum class Outcome { delivered, duplicate, redundant_backfill };
   Outcome on_sample(std::uint32_t sequence, TimeNs sample_time_ns, TimeNs arrival_ns,
                     bool backfilled);
 
@@ -52,6 +55,7 @@ class SampleLedger {
   std::uint64_t delivered_count_ = 0;
   std::uint64_t backfill_count_ = 0;
   std::uint64_t duplicates_ = 0;
+  std::uint64_t redundant_backfill_ = 0;
   std::vector<TimeNs> latencies_ns_;
 };
 

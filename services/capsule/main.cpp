@@ -15,6 +15,7 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <set>
 
 #include "bha/capsule_engine.hpp"
 #include "bha/imu_flags.hpp"
@@ -235,6 +236,7 @@ int run(const Options& o, kit::ServiceRun& svc) {
       engine.first_instant_at_or_after(static_cast<uint64_t>(std::max<int64_t>(0, clock->now()))));
   const double output_interval_s = 1.0 / o.output_rate_hz;
   std::deque<ImuSample> resend;
+  std::set<uint32_t> queued;  // sequences in `resend`
   int64_t next_resend_model = 0;
   uint64_t outputs = 0, raws = 0, resent = 0;
   while (!svc.stopping()) {
@@ -276,12 +278,20 @@ int run(const Options& o, kit::ServiceRun& svc) {
       while (!requests.empty()) {
         const auto r = requests.front();
         requests.pop_front();
+        // A range asked again while its first answer is still queued is not queued twice.
+        std::size_t already = 0;
         for (auto s : log.output_samples(r.first_sequence, r.last_sequence)) {
+          if (!queued.insert(s.sequence_number).second) {
+            ++already;
+            continue;
+          }
           s.flags |= bha::kImuFlagBackfill;
           resend.push_back(s);
         }
-        fmt::print(stderr, "ridanet-capsule: backfill request {}: samples {}-{}, {} queued\n",
-                   r.request_id, r.first_sequence, r.last_sequence, resend.size());
+        fmt::print(stderr,
+                   "ridanet-capsule: backfill request {}: samples {}-{}, {} queued ({} were "
+                   "already)\n",
+                   r.request_id, r.first_sequence, r.last_sequence, resend.size(), already);
       }
     }
     // Re-sent samples go out at a bounded rate beside the live stream.
@@ -289,6 +299,7 @@ int run(const Options& o, kit::ServiceRun& svc) {
       const auto n = static_cast<std::size_t>(std::max(1.0, o.backfill_per_output));
       for (std::size_t i = 0; i < n && !resend.empty(); ++i) {
         imu_out.write(resend.front());
+        queued.erase(resend.front().sequence_number);
         resend.pop_front();
         ++resent;
       }

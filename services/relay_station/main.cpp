@@ -194,6 +194,8 @@ int main(int argc, char** argv) {
     opt.surface.backfill_after_s =
         std::max(opt.surface.backfill_after_s,
                  opt.loss_timeout_per_hop_s * static_cast<double>(configs.size()));
+    opt.surface.hops = configs.size() > 1 ? configs.size() - 1 : 1;
+    opt.surface.per_hop_s = opt.loss_timeout_per_hop_s;
     if (!run_dir.empty()) opt.delivered_log_path = run_dir + "/surface.sdlog";
     station::StationHost host(scenario, std::move(hosted), opt);
     signals.on_stop([&](int) { host.request_stop(); });

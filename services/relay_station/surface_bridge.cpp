@@ -20,7 +20,14 @@ constexpr double kRadPerCount = 2.0 * 3.14159265358979323846 / 5000.0;
 
 SurfaceBridge::SurfaceBridge(bus::Participant& p, SurfaceParams params, Doorbell& bell,
                              std::function<void(const DeliveredImu&)> on_delivered)
-    : params_(params), on_delivered_(std::move(on_delivered)) {
+    : params_(params), on_delivered_(std::move(on_delivered)), asker_([&] {
+        relay::BackfillAskerParams a;
+        a.after_ns = static_cast<relay::TimeNs>(params.backfill_after_s * 1e9);
+        a.max_ranges = params.backfill_max_ranges;
+        a.initial_rto_ns = relay::initial_backfill_rto_ns(
+            params.hops, static_cast<relay::TimeNs>(params.per_hop_s * 1e9));
+        return a;
+      }()) {
   imu_out_ = kit::open_writer(p, topics::surface_imu);
   encoder_out_ = kit::open_writer(p, topics::surface_encoder);
   status_out_ = kit::open_writer(p, topics::surface_motor_status);
@@ -57,37 +64,38 @@ void SurfaceBridge::poll(relay::TimeNs now_ns, relay::Station& engine) {
     down.swap(downlink_);
   }
   for (auto& d : down) engine.submit_downlink(now_ns, std::move(d));
-  if (started_ && now_ns >= next_backfill_check_ns_) {
+  if (!started_) return;
+  if (now_ns >= next_backfill_check_ns_) {
     ask_backfill(now_ns, engine);
     next_backfill_check_ns_ = now_ns + static_cast<relay::TimeNs>(params_.backfill_period_s * 1e9);
+  } else if (now_ns >= asker_.next_reask_ns()) {
+    ask_backfill(now_ns, engine);
   }
 }
 
 void SurfaceBridge::ask_backfill(relay::TimeNs now_ns, relay::Station& engine) {
-  const auto older = now_ns - static_cast<relay::TimeNs>(params_.backfill_after_s * 1e9);
-  const auto repeat = static_cast<relay::TimeNs>(params_.backfill_repeat_s * 1e9);
-  for (const auto& r : ledger_.missing_ranges(older, params_.backfill_max_ranges)) {
-    // Not again while an earlier request covering it may still be answered (a range that
-    // shrank as the re-sent samples came in is covered by the request for the whole of it).
-    bool covered = false;
-    for (const auto& [first, a] : asked_)
-      covered = covered || (first <= r.first && r.last <= a.last && now_ns - a.at_ns < repeat);
-    if (covered) continue;
-    asked_[r.first] = {r.last, now_ns};
+  for (const auto& k : asker_.due(now_ns, ledger_)) {
     BackfillRequest req;
     req.capsule_id = params_.capsule_id;
     req.request_id = next_request_id_++;
-    req.first_sequence = r.first;
-    req.last_sequence = r.last;
+    req.first_sequence = k.range.first;
+    req.last_sequence = k.range.last;
     engine.submit_downlink(now_ns, encode_backfill_request(req));
     ++backfill_requests_;
-    fmt::print(stderr, "surface: asked for samples {}-{} again (request {})\n", r.first, r.last,
-               req.request_id);
+    if (k.attempt > 1)
+      fmt::print(stderr,
+                 "surface at {:.3f} s: asked for samples {}-{} again (request {}, attempt {}, "
+                 "timeout {:.2f} s)\n",
+                 static_cast<double>(now_ns) * 1e-9, k.range.first, k.range.last, req.request_id,
+                 k.attempt, static_cast<double>(asker_.rto_ns()) * 1e-9);
+    else
+      fmt::print(stderr, "surface at {:.3f} s: asked for samples {}-{} (request {})\n",
+                 static_cast<double>(now_ns) * 1e-9, k.range.first, k.range.last, req.request_id);
   }
 }
 
 relay::TimeNs SurfaceBridge::next_due_ns() const {
-  return started_ ? next_backfill_check_ns_ : relay::kNever;
+  return started_ ? std::min(next_backfill_check_ns_, asker_.next_reask_ns()) : relay::kNever;
 }
 
 void SurfaceBridge::deliver(relay::Direction d, std::span<const uint8_t> payload,
@@ -128,9 +136,13 @@ void SurfaceBridge::deliver(relay::Direction d, std::span<const uint8_t> payload
                        (pkt.format.encoder ? bha::kImuFlagEncoderLatched : 0u);
     out.arrival_time_ns = static_cast<uint64_t>(arrival_ns);
     out.backfilled = pkt.backfill;
+    if (pkt.backfill) asker_.on_backfilled(out.sample.sequence_number, arrival_ns);
     const auto outcome = ledger_.on_sample(out.sample.sequence_number,
                                            static_cast<relay::TimeNs>(out.sample.sample_time_ns),
                                            arrival_ns, pkt.backfill);
+    // A second answer to a range asked again is not delivered again (nor logged: the log is
+    // what was delivered); the ledger counts it apart from duplicates.
+    if (outcome == relay::SampleLedger::Outcome::redundant_backfill) continue;
     out.status = outcome == relay::SampleLedger::Outcome::duplicate
                      ? IntegrityStatus::INTEGRITY_DUPLICATE
                      : IntegrityStatus::INTEGRITY_OK;
@@ -180,10 +192,16 @@ void SurfaceBridge::log_final(relay::TimeNs now_ns) {
   fmt::print(stderr,
              "surface bridge at {:.3f} s: samples known sent {} delivered {} (backfill {}) "
              "missing {} duplicates {}; packets ok {} bad {}; motor status {}; backfill "
-             "requests {}; latency p50 {:.2f} p99 {:.2f} max {:.2f} ms\n",
+             "requests {} (asked again {}, redundant answers {}, round trip {}, timeout "
+             "{:.2f} s); latency p50 {:.2f} p99 {:.2f} max {:.2f} ms\n",
              static_cast<double>(now_ns) * 1e-9, st.known_sent, st.delivered, st.delivered_backfill,
              st.missing, st.duplicates, packets_ok_, packets_bad_crc_, statuses_,
-             backfill_requests_, st.latency.p50_ms, st.latency.p99_ms, st.latency.max_ms);
+             backfill_requests_, asker_.reasks(), st.redundant_backfill,
+             asker_.srtt_ns()
+                 ? fmt::format("{:.2f} s", static_cast<double>(*asker_.srtt_ns()) * 1e-9)
+                 : std::string("not measured"),
+             static_cast<double>(asker_.rto_ns()) * 1e-9, st.latency.p50_ms, st.latency.p99_ms,
+             st.latency.max_ms);
 }
 
 }  // namespace ridanet::station

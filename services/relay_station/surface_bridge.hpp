@@ -11,6 +11,7 @@
 #include <map>
 #include <mutex>
 
+#include "relay/backfill_asker.hpp"
 #include "relay/sample_ledger.hpp"
 #include "ridanet/types.hpp"
 #include "services/bus/participant.hpp"
@@ -25,8 +26,12 @@ struct SurfaceParams {
   // A gap is asked for once the samples after it are this old (model s): later than the
   // string's latency, so what is merely on its way (re-routed, retried) is not asked for.
   double backfill_after_s = 5.0;
-  double backfill_period_s = 2.0;   // how often the ledger is searched for gaps
-  double backfill_repeat_s = 15.0;  // a range still missing is asked for again after this
+  double backfill_period_s = 2.0;  // how often the ledger is searched for new gaps
+  // A range still missing is asked for again after the string's measured round trip
+  // (relay/backfill_asker.hpp); before the first measurement, `hops` hops both ways at
+  // `per_hop_s` each (the launcher's loss budget per hop), at least 1 s.
+  std::size_t hops = 1;
+  double per_hop_s = 0.05;
   std::size_t backfill_max_ranges = 4;
   double offered_bps = 0.0;  // the source's nominal rate, for the report
 };
@@ -66,12 +71,8 @@ class SurfaceBridge final : public RoleApp {
 
   bool started_ = false;
   relay::SampleLedger ledger_;
+  relay::BackfillAsker asker_;
   relay::TimeNs next_backfill_check_ns_ = 0;
-  struct Asked {
-    uint32_t last = 0;
-    relay::TimeNs at_ns = 0;
-  };
-  std::map<uint32_t, Asked> asked_;  // first sequence of a range asked for -> its end, when
   uint32_t next_request_id_ = 1;
   uint64_t packets_ok_ = 0, packets_bad_crc_ = 0, delivered_octets_ = 0, statuses_ = 0;
   uint64_t backfill_requests_ = 0, route_changes_ = 0;

@@ -41,11 +41,14 @@ TEST(SampleLedger, CountsGapsDuplicatesAndBackfill) {
   EXPECT_EQ(l.on_sample(3, 600 * kMs, 5000 * kMs, true), SampleLedger::Outcome::delivered);
   EXPECT_EQ(l.on_sample(4, 800 * kMs, 5000 * kMs, true), SampleLedger::Outcome::delivered);
   EXPECT_EQ(l.on_sample(4, 800 * kMs, 5100 * kMs, false), SampleLedger::Outcome::duplicate);
+  // A second answer re-sending 3 (the range was asked again) is redundant, not a duplicate.
+  EXPECT_EQ(l.on_sample(3, 600 * kMs, 5200 * kMs, true), SampleLedger::Outcome::redundant_backfill);
   st = l.stats();
   EXPECT_EQ(st.delivered, 9u);
   EXPECT_EQ(st.delivered_backfill, 2u);
   EXPECT_EQ(st.missing, 1u);
   EXPECT_EQ(st.duplicates, 2u);
+  EXPECT_EQ(st.redundant_backfill, 1u);
   EXPECT_EQ(st.latency.count, 7u) << "backfilled copies must not count as latency";
   EXPECT_TRUE(l.delivered(3));
   EXPECT_FALSE(l.delivered(7));
