@@ -154,8 +154,13 @@ CommandKey load_command_key_file(const std::string& path) {
 }
 
 CommandVerifier::CommandVerifier(const CommandKey& key, std::uint32_t motor_id, MotorLimits limits,
-                                 std::optional<std::uint32_t> last_accepted_id)
-    : key_(key), motor_id_(motor_id), limits_(limits), last_accepted_(last_accepted_id) {}
+                                 std::optional<std::uint32_t> last_accepted_id,
+                                 std::optional<std::uint64_t> last_accepted_tag)
+    : key_(key),
+      motor_id_(motor_id),
+      limits_(limits),
+      last_accepted_(last_accepted_id),
+      last_accepted_tag_(last_accepted_id ? last_accepted_tag : std::nullopt) {}
 
 Verification CommandVerifier::verify(const MotorCommand& cmd) {
   Verification v;
@@ -171,6 +176,13 @@ Verification CommandVerifier::verify(const MotorCommand& cmd) {
          fmt::format("command {}: addressed to motor {}, this is motor {}", cmd.command_id,
                      cmd.motor_id, motor_id_)};
     ++counts_.rejected_auth;
+  } else if (last_accepted_ && cmd.command_id == *last_accepted_ && last_accepted_tag_ &&
+             cmd.auth_tag == *last_accepted_tag_) {
+    // The same id under the same valid tag: the same command (the tag covers every field).
+    v = {MotorVerdict::VERDICT_ACCEPTED,
+         fmt::format("command {}: a copy of the accepted command, not run again", cmd.command_id),
+         true};
+    ++counts_.repeated;
   } else if (last_accepted_ && cmd.command_id <= *last_accepted_) {
     v = {MotorVerdict::VERDICT_REJECTED_REPLAY,
          fmt::format("command {}: not newer than the last accepted command {}", cmd.command_id,
@@ -183,6 +195,7 @@ Verification CommandVerifier::verify(const MotorCommand& cmd) {
   } else {
     v = {MotorVerdict::VERDICT_ACCEPTED, {}};
     last_accepted_ = cmd.command_id;
+    last_accepted_tag_ = cmd.auth_tag;
     ++counts_.accepted;
   }
   last_verdict_ = v.verdict;

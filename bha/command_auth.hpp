@@ -79,11 +79,15 @@ struct VerifierCounts {
   std::uint32_t rejected_auth = 0;
   std::uint32_t rejected_replay = 0;
   std::uint32_t rejected_range = 0;
+  std::uint32_t repeated = 0;  // copies of the last accepted command, acknowledged, not run
 };
 
 struct Verification {
   MotorVerdict verdict = MotorVerdict::VERDICT_NONE;
   std::string reason;  // empty when accepted
+  // Accepted as a copy of the last accepted command (a re-send whose first copy, or whose
+  // verdict, the radio lost): acknowledged again, never run again.
+  bool repeat = false;
 };
 
 // Checks, in this order: tag (constant-time compare) and motor id -> rejected_auth; command_id
@@ -93,13 +97,19 @@ struct Verification {
 // from its log) or a recorded command could be replayed once.
 class CommandVerifier {
  public:
+  // `last_accepted_tag`: the tag of the command `last_accepted_id` names, so that a re-send of
+  // it is still acknowledged after a restart.
   CommandVerifier(const CommandKey& key, std::uint32_t motor_id, MotorLimits limits = {},
-                  std::optional<std::uint32_t> last_accepted_id = std::nullopt);
+                  std::optional<std::uint32_t> last_accepted_id = std::nullopt,
+                  std::optional<std::uint64_t> last_accepted_tag = std::nullopt);
 
   Verification verify(const MotorCommand& cmd);
 
   [[nodiscard]] const VerifierCounts& counts() const { return counts_; }
   [[nodiscard]] std::optional<std::uint32_t> last_accepted_id() const { return last_accepted_; }
+  [[nodiscard]] std::optional<std::uint64_t> last_accepted_tag() const {
+    return last_accepted_tag_;
+  }
   [[nodiscard]] MotorVerdict last_verdict() const { return last_verdict_; }
   [[nodiscard]] std::uint32_t last_command_id() const { return last_command_id_; }
 
@@ -108,6 +118,7 @@ class CommandVerifier {
   std::uint32_t motor_id_;
   MotorLimits limits_;
   std::optional<std::uint32_t> last_accepted_;
+  std::optional<std::uint64_t> last_accepted_tag_;
   VerifierCounts counts_;
   MotorVerdict last_verdict_ = MotorVerdict::VERDICT_NONE;
   std::uint32_t last_command_id_ = 0;

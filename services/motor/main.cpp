@@ -40,18 +40,28 @@ int64_t instant_ns(uint64_t k) {
   return std::llround(static_cast<double>(k) * 1e9 / kEncoderRate_hz);
 }
 
-// The replay counter survives a restart of the controller: the last accepted command id is kept
-// in RUN_DIR/motor.last_command (written whole, then renamed into place).
-std::optional<uint32_t> load_last_accepted(const std::filesystem::path& p) {
+// The replay counter survives a restart of the controller: the last accepted command id and its
+// tag (so a re-send of it is still acknowledged, not run) are kept in RUN_DIR/motor.last_command
+// (written whole, then renamed into place).
+struct LastAccepted {
+  std::optional<uint32_t> id;
+  std::optional<uint64_t> tag;
+};
+
+LastAccepted load_last_accepted(const std::filesystem::path& p) {
   std::ifstream f(p);
+  LastAccepted l;
   uint32_t id = 0;
-  if (f >> id) return id;
-  return std::nullopt;
+  if (!(f >> id)) return l;
+  l.id = id;
+  uint64_t tag = 0;
+  if (f >> std::hex >> tag) l.tag = tag;
+  return l;
 }
 
-void store_last_accepted(const std::filesystem::path& p, uint32_t id) {
+void store_last_accepted(const std::filesystem::path& p, uint32_t id, uint64_t tag) {
   const auto tmp = p.string() + ".tmp";
-  std::ofstream(tmp) << id << "\n";
+  std::ofstream(tmp) << id << " " << fmt::format("{:016x}", tag) << "\n";
   std::filesystem::rename(tmp, p);
 }
 
@@ -60,12 +70,12 @@ int run(const Options& o, kit::ServiceRun& svc) {
   const auto key_path = o.key_file.empty() ? (dir / "motor.key").string() : o.key_file;
   const auto counter_path = dir / "motor.last_command";
   const auto last_accepted = load_last_accepted(counter_path);
-  if (last_accepted)
+  if (last_accepted.id)
     fmt::print(stderr,
                "ridanet-motor: commands must be newer than {} (accepted before a restart)\n",
-               *last_accepted);
+               *last_accepted.id);
   bha::CommandVerifier verifier(bha::load_command_key_file(key_path), o.motor_id,
-                                bha::MotorLimits{}, last_accepted);
+                                bha::MotorLimits{}, last_accepted.id, last_accepted.tag);
   bha::StepperMotor motor;
   auto& p = svc.participant();
   std::mutex mu;
@@ -120,10 +130,13 @@ int run(const Options& o, kit::ServiceRun& svc) {
       const auto v = verifier.verify(c);
       status.last_command_id = c.command_id;
       status.last_verdict = v.verdict;
-      if (v.verdict == MotorVerdict::VERDICT_ACCEPTED) {
+      if (v.repeat) {
+        // Acknowledged again (its status below), not run again: one rotation per command.
+        fmt::print(stderr, "ridanet-motor: {}\n", v.reason);
+      } else if (v.verdict == MotorVerdict::VERDICT_ACCEPTED) {
         const auto outcome = motor.command(c, t);
         last_command_t = t;
-        store_last_accepted(counter_path, c.command_id);
+        store_last_accepted(counter_path, c.command_id, c.auth_tag);
         fmt::print(stderr, "ridanet-motor: command {} accepted at {:.3f} s{}\n", c.command_id,
                    static_cast<double>(t) * 1e-9,
                    outcome.accepted ? "" : " but not executable: " + outcome.problem);
@@ -148,8 +161,10 @@ int run(const Options& o, kit::ServiceRun& svc) {
     svc.sleep_until(std::min(clock->monotonic_for(instant_ns(k)), next_status_mono));
   }
   const auto& c = verifier.counts();
-  fmt::print(stderr, "ridanet-motor: accepted {}, rejected auth {} replay {} range {}\n",
-             c.accepted, c.rejected_auth, c.rejected_replay, c.rejected_range);
+  fmt::print(stderr,
+             "ridanet-motor: accepted {} (and {} copies of them, not run again), rejected auth {} "
+             "replay {} range {}\n",
+             c.accepted, c.repeated, c.rejected_auth, c.rejected_replay, c.rejected_range);
   return 0;
 }
 

@@ -18,6 +18,7 @@
 #include <set>
 
 #include "bha/command_auth.hpp"
+#include "bha/command_retry.hpp"
 #include "bha/imu_flags.hpp"
 #include "nav/imu_preset.hpp"
 #include "nav/imu_simulator.hpp"
@@ -230,6 +231,21 @@ int run(const Options& o, kit::ServiceRun& svc) {
   auto nav_out = kit::open_writer(p, topics::nav_state);
   auto survey_out = kit::open_writer(p, topics::survey);
   auto cmd_out = kit::open_writer(p, topics::surface_motor_cmd);
+  // A command is sent again until the motor's relayed status names it (bha/command_retry.hpp).
+  std::mutex retry_mu;
+  bha::CommandRetry retry;
+  bus::Reader<MotorStatus>::Handlers hs;
+  hs.on_data = [&](const MotorStatus& st, const bus::SampleInfo&) {
+    if (st.motor_id != o.motor_id) return;
+    std::lock_guard lk(retry_mu);
+    const auto before = retry.outcome();
+    const auto now = retry.on_status(st);
+    if (before == bha::CommandRetry::Outcome::pending && now != before)
+      fmt::print(
+          stderr, "navigator: R-IDA command {} {} by the motor ({} re-sends)\n", st.last_command_id,
+          now == bha::CommandRetry::Outcome::accepted ? "accepted" : "rejected", retry.resends());
+  };
+  auto status_in = kit::open_reader(p, topics::surface_motor_status, std::move(hs));
 
   nav::OnlineNavigator navigator(nav_config(o));
   navigator.set_measured_depth_m(o.md_m);
@@ -357,6 +373,12 @@ int run(const Options& o, kit::ServiceRun& svc) {
         c.issued_time_ns = static_cast<uint64_t>(std::max<int64_t>(0, clock->now()));
         bha::sign_command(key, c);
         cmd_out.write(c);
+        {
+          // Of no use once the rotation would have ended: give up then (real time).
+          const int64_t m = kit::monotonic_ns();
+          std::lock_guard lk(retry_mu);
+          retry.sent(c, m, m + static_cast<int64_t>(c.duration_s * 1e9 / clock->scale()));
+        }
         ++commands;
         fmt::print(
             stderr,
@@ -376,10 +398,21 @@ int run(const Options& o, kit::ServiceRun& svc) {
       }
       next_nav_mono = now_mono + nav_period;
     }
-    const int64_t wake = std::min(next_nav_mono, order.next_deadline(hold_ns));
+    int64_t next_retry_mono = 0;
+    {
+      std::lock_guard lk(retry_mu);
+      if (auto again = retry.due(now_mono)) {
+        cmd_out.write(*again);
+        fmt::print(stderr, "navigator: R-IDA command {} sent again (no verdict seen)\n",
+                   again->command_id);
+      }
+      next_retry_mono = retry.next_due_ns();
+    }
+    const int64_t wake = std::min({next_nav_mono, order.next_deadline(hold_ns), next_retry_mono});
     svc.sleep_until(wake);
   }
   if (auto sv = navigator.finish()) publish_survey(*sv);
+  std::unique_lock retry_lk(retry_mu);  // the status reader is still open
   csv.flush();
   const auto out = navigator.output();
   const auto& c = navigator.counters();
@@ -393,6 +426,9 @@ int run(const Options& o, kit::ServiceRun& svc) {
       {"stops", c.stops},
       {"rotations_requested", c.rotations_requested},
       {"commands_sent", commands},
+      {"commands_resent", retry.resends()},
+      {"commands_acknowledged", retry.acknowledged()},
+      {"commands_abandoned", retry.abandoned()},
       {"surveys", c.surveys},
       {"aiding", o.aiding},
       {"magnetic_surveys", c.magnetic_surveys},

@@ -111,7 +111,18 @@ TEST(CommandAuth, SignedCommandIsAcceptedAndEachAttackRejectedForItsReason) {
   EXPECT_EQ(f.verdict, MotorVerdict::VERDICT_REJECTED_AUTH);
   EXPECT_NE(f.reason.find("tag does not match"), std::string::npos) << f.reason;
 
-  const auto r = v.verify(good);  // replayed
+  // A copy of the last accepted command (a re-send: the first copy's verdict was lost) is
+  // acknowledged again and marked a repeat, so the motor does not run it twice.
+  const auto again = v.verify(good);
+  EXPECT_EQ(again.verdict, MotorVerdict::VERDICT_ACCEPTED);
+  EXPECT_TRUE(again.repeat);
+  EXPECT_EQ(v.counts().accepted, 1u);
+  EXPECT_EQ(v.counts().repeated, 1u);
+  // The same id under another valid tag (another command that reuses the id) is a replay.
+  MotorCommand reused = rida_command(10);
+  reused.duration_s = 30.0;
+  sign_command(key, reused);
+  const auto r = v.verify(reused);
   EXPECT_EQ(r.verdict, MotorVerdict::VERDICT_REJECTED_REPLAY);
   EXPECT_NE(r.reason.find("last accepted command 10"), std::string::npos) << r.reason;
 
@@ -151,12 +162,14 @@ TEST(CommandAuth, SignedCommandIsAcceptedAndEachAttackRejectedForItsReason) {
   MotorCommand next = rida_command(11);
   sign_command(key, next);
   EXPECT_EQ(v.verify(next).verdict, MotorVerdict::VERDICT_ACCEPTED);
+  // Once a newer command is accepted, a copy of command 10 is a replay.
+  EXPECT_EQ(v.verify(good).verdict, MotorVerdict::VERDICT_REJECTED_REPLAY);
   EXPECT_EQ(v.counts().accepted, 2u);
   EXPECT_EQ(v.counts().rejected_auth, 5u);
-  EXPECT_EQ(v.counts().rejected_replay, 1u);
+  EXPECT_EQ(v.counts().rejected_replay, 2u);
   EXPECT_EQ(v.counts().rejected_range, 2u);
-  EXPECT_EQ(v.last_verdict(), MotorVerdict::VERDICT_ACCEPTED);
-  EXPECT_EQ(v.last_command_id(), 11u);
+  EXPECT_EQ(v.last_verdict(), MotorVerdict::VERDICT_REJECTED_REPLAY);
+  EXPECT_EQ(v.last_command_id(), 10u);
 }
 
 TEST(CommandAuth, RestoredReplayCounterRejectsOldCommands) {
@@ -165,6 +178,12 @@ TEST(CommandAuth, RestoredReplayCounterRejectsOldCommands) {
   MotorCommand old = rida_command(100);
   sign_command(key, old);
   EXPECT_EQ(v.verify(old).verdict, MotorVerdict::VERDICT_REJECTED_REPLAY);
+  // Restored with the tag too: a re-send of command 100 is acknowledged, not run.
+  CommandVerifier w(key, 3, MotorLimits{}, 100u, old.auth_tag);
+  const auto again = w.verify(old);
+  EXPECT_EQ(again.verdict, MotorVerdict::VERDICT_ACCEPTED);
+  EXPECT_TRUE(again.repeat);
+  EXPECT_EQ(w.counts().accepted, 0u);
 }
 
 std::string temp_path(const std::string& name) {
