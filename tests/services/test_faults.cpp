@@ -199,10 +199,11 @@ TEST(Faults, KillRestartStormOfRandomRelaysLosesNothing) {
   const auto run = dir / "run";
   auto observer = bus::Participant::create(bus::Vendor::cyclonedds, 0);
   Watch watch(*observer);
-  // 32 s: the last kill at about 8 s; a gap is asked for once 5 s old (2 s checks), and a
-  // request lost on the downlink is asked again 15 s later (surface_bridge.hpp): answered
-  // before the end.
-  ChildProcess up(up_args(dir, 32), (dir / "up.log").string());
+  // 24 s: the last kill at about 8 s; a gap is asked for once 5 s old (2 s checks), and a
+  // request lost on the downlink is asked again after the measured round trip's timeout, 1-2 s
+  // (relay/backfill_asker.hpp): answered before the end. (With the fixed 15 s re-ask of
+  // before, a 24 s storm once ended with a gap whose request had been lost.)
+  ChildProcess up(up_args(dir, 24), (dir / "up.log").string());
   ASSERT_TRUE(
       watch.wait([](const auto& m, int64_t seq) { return next_hop_is(m, 1, 2) && seq >= 5; },
                  std::chrono::steady_clock::now() + 60s))
@@ -228,7 +229,7 @@ TEST(Faults, KillRestartStormOfRandomRelaysLosesNothing) {
     watch.wait([](const auto&, int64_t) { return false; }, at + 2s);
   }
   std::printf("storm: killed and restarted relays%s, 2 s apart\n", victims.c_str());
-  expect_nothing_lost_or_doubled(dir, up, 150);
+  expect_nothing_lost_or_doubled(dir, up, 100);
   for (auto& c : restarted) {
     if (!c->wait_exit(15s)) {
       ADD_FAILURE() << "a restarted relay did not end with the run";
