@@ -83,7 +83,7 @@ uint8_t firmware_code(relay::Firmware f) {
 }  // namespace
 
 StationAir::StationAir(bus::Participant& p, const relay::StationConfig& cfg, Doorbell& bell)
-    : cfg_(cfg) {
+    : cfg_(cfg), judge_(std::chrono::nanoseconds(topics::kStationLease).count()) {
   writer_ = p.writer<RadioFrame>(
       topics::kAir, topics::air_qos().in_partitions({topics::air_partition(cfg_.index)}));
   std::vector<std::string> heard;
@@ -102,6 +102,10 @@ StationAir::StationAir(bus::Participant& p, const relay::StationConfig& cfg, Doo
       }
       bell.ring();
       return;  // its frames mean something else under this firmware: never into the engine
+    }
+    {
+      std::lock_guard lk(mu_);
+      last_heard_mono_ns_[static_cast<int>(f.station_id)] = kit::monotonic_ns();
     }
     Heard h;
     h.promise = get_promise(f);
@@ -247,13 +251,15 @@ std::vector<std::pair<int, bool>> StationAir::take_liveliness_changes() {
     if (e.alive_change > 0) w.alive = true;
     if (e.alive_change < 0) w.alive = false;
   }
-  if (!changed && unresolved_ == 0) return changes;
+  const int64_t now = kit::monotonic_ns();
+  const bool recheck = now >= judge_.next_check_ns();
+  if (!changed && !recheck && unresolved_ == 0) return changes;
   for (auto& [handle, w] : writers_) {
     if (w.station != -1) continue;
     w.station = station_of(handle);
     changed = changed || w.station != -1;
   }
-  if (!changed) return changes;
+  if (!changed && !recheck) return changes;
   std::map<int, std::pair<bool, bool>> state;  // neighbour -> (matched, alive)
   for (auto it = writers_.begin(); it != writers_.end();) {
     const auto& w = it->second;
@@ -267,20 +273,42 @@ std::vector<std::pair<int, bool>> StationAir::take_liveliness_changes() {
   }
   unresolved_ = 0;
   for (const auto& [handle, w] : writers_) unresolved_ += w.station == -1 ? 1 : 0;
+  std::map<int, int64_t> heard;
+  {
+    std::lock_guard lk(mu_);
+    heard = last_heard_mono_ns_;
+  }
+  judge_.begin();
   neighbours_heard_ = 0;
   matched_.clear();
   for (const auto& n : cfg_.neighbours) {
     const auto it = state.find(n.index);
     const bool matched = it != state.end() && it->second.first;
-    const bool alive = it != state.end() && it->second.second;
+    const bool dds_alive = it != state.end() && it->second.second;
+    const auto h = heard.find(n.index);
+    const int64_t heard_ns = h == heard.end() ? -1 : h->second;
+    const auto rep = alive_reported_.find(n.index);
+    const auto v = judge_.judge(n.index, matched, dds_alive, heard_ns, now);
+    const bool alive = v.alive;
+    if (v.newly_overruled)
+      fmt::print(stderr,
+                 "station {}: DDS reports neighbour {} not alive, but its last sample came "
+                 "{:.3f} s ago: alive while its samples come\n",
+                 cfg_.index, n.index, static_cast<double>(now - heard_ns) * 1e-9);
     neighbours_heard_ += matched ? 1 : 0;
     if (matched) matched_.insert(n.index);
-    const auto rep = alive_reported_.find(n.index);
     if ((rep == alive_reported_.end() && alive) ||
         (rep != alive_reported_.end() && rep->second != alive)) {
       if (rep != alive_reported_.end())
-        fmt::print(stderr, "station {}: neighbour {} {} (DDS liveliness)\n", cfg_.index, n.index,
-                   alive ? "alive again" : "not alive");
+        // With how long ago its last sample was delivered here.
+        fmt::print(stderr,
+                   "station {}: neighbour {} {} (DDS liveliness; its last sample {} ago, "
+                   "monotonic {:.3f} s)\n",
+                   cfg_.index, n.index, alive ? "alive again" : "not alive",
+                   heard_ns < 0
+                       ? std::string("never")
+                       : fmt::format("{:.3f} s", static_cast<double>(now - heard_ns) * 1e-9),
+                   static_cast<double>(now) * 1e-9);
       alive_reported_[n.index] = alive;
       changes.emplace_back(n.index, alive);
     }

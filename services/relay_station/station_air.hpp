@@ -23,6 +23,7 @@
 #include "ridanet/types.hpp"
 #include "services/bus/participant.hpp"
 #include "services/relay_station/doorbell.hpp"
+#include "services/relay_station/neighbour_liveliness.hpp"
 
 namespace ridanet::station {
 
@@ -53,8 +54,13 @@ class StationAir {
   std::vector<Heard> take_heard();
   // Loop thread. Folds the match / liveliness events queued by DDS threads into neighbour
   // state; returns the neighbours whose liveliness changed (nothing until a neighbour was
-  // first alive, then every change), for the engine.
+  // first alive, then every change), for the engine. A loss DDS reports while the neighbour's
+  // samples still come is believed only once they stop (neighbour_liveliness.hpp).
   std::vector<std::pair<int, bool>> take_liveliness_changes();
+  // When take_liveliness_changes next has a loss to decide without any DDS event (INT64_MAX:
+  // none pending).
+  [[nodiscard]] int64_t next_liveliness_check_mono_ns() const { return judge_.next_check_ns(); }
+  [[nodiscard]] uint64_t vendor_losses_overruled() const { return judge_.overruled(); }
   [[nodiscard]] uint32_t neighbours_heard() const { return neighbours_heard_; }
   // Loop thread: whether neighbour `index` has a matched writer (as of the last
   // take_liveliness_changes).
@@ -96,6 +102,8 @@ class StationAir {
 
   std::map<bus::EndpointHandle, WriterSeen> writers_;  // loop thread only
   std::map<int, bool> alive_reported_;
+  std::map<int, int64_t> last_heard_mono_ns_;  // under mu_: when a sample of each last came
+  NeighbourLiveliness judge_;                  // loop thread only
   uint32_t neighbours_heard_ = 0;
   std::set<int> matched_;
   std::size_t unresolved_ = 0;

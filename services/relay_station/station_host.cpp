@@ -479,6 +479,7 @@ struct StationHost::Impl {
       int64_t wake = next_stats;
       for (auto& h : stations) {
         wake = std::min(wake, h->air->next_keepalive_mono_ns());
+        wake = std::min(wake, h->air->next_liveliness_check_mono_ns());
         if (opt.pace == Pace::real && !h->sync->finished()) {
           TimeNs t = h->sync->engine().next_event_ns();
           if (h->submitter) t = std::min(t, h->submitter->earliest_submit_ns());

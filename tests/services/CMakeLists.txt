@@ -42,6 +42,16 @@ set_target_properties(services_test_timed_packets PROPERTIES RUNTIME_OUTPUT_DIRE
                                                              ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(services_test_timed_packets PROPERTIES LABELS "services")
 
+# A neighbour's liveliness against its samples: DDS-free.
+add_executable(services_test_neighbour_liveliness test_neighbour_liveliness.cpp
+               ${CMAKE_SOURCE_DIR}/services/relay_station/neighbour_liveliness.cpp)
+target_include_directories(services_test_neighbour_liveliness PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(services_test_neighbour_liveliness PRIVATE GTest::gtest GTest::gtest_main
+                      ridanet_warnings)
+set_target_properties(services_test_neighbour_liveliness PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                                    ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(services_test_neighbour_liveliness PROPERTIES LABELS "services")
+
 # The radio's control packets: DDS-free, but compiled into the relay host.
 add_executable(services_test_control_packets test_control_packets.cpp)
 target_include_directories(services_test_control_packets PRIVATE ${CMAKE_SOURCE_DIR})
