@@ -193,7 +193,8 @@ void SurfaceBridge::log_final(relay::TimeNs now_ns) {
              "surface bridge at {:.3f} s: samples known sent {} delivered {} (backfill {}) "
              "missing {} duplicates {}; packets ok {} bad {}; motor status {}; backfill "
              "requests {} (asked again {}, redundant answers {}, round trip {}, timeout "
-             "{:.2f} s); latency p50 {:.2f} p99 {:.2f} max {:.2f} ms\n",
+             "{:.2f} s); latency (model time, sample to surface; the lag behind the wall clock is "
+             "apart) p50 {:.2f} p99 {:.2f} max {:.2f} ms\n",
              static_cast<double>(now_ns) * 1e-9, st.known_sent, st.delivered, st.delivered_backfill,
              st.missing, st.duplicates, packets_ok_, packets_bad_crc_, statuses_,
              backfill_requests_, asker_.reasks(), st.redundant_backfill,
