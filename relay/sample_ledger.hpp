@@ -31,7 +31,11 @@ struct SampleLedgerStats {
   std::uint64_t missing = 0;
   std::uint64_t duplicates = 0;          // live copies of a sample already delivered
   std::uint64_t redundant_backfill = 0;  // re-sent copies of a sample already delivered
-  LatencySummary latency;                // sample time -> surface arrival, live first copies only
+  // Sample time -> surface arrival, live first copies only, both in model time: never negative
+  // since the BHA puts a packet into the radio no earlier than its last sample's time
+  // (services/relay_station/timed_packets.hpp); a string behind the wall clock has its lag on
+  // top (the summary's run.max_lag_s), which this does not contain.
+  LatencySummary latency;
 };
 
 class SampleLedger {
