@@ -1,7 +1,7 @@
 # Service-level tests: whole strings launched with `ridanet up`, each gtest case inside its own
 # private network namespace (tests/bus/netns_exec.sh). They run in real time, so they run alone
 # (RUN_SERIAL): a starved station answers late and the model counts it as a lost ACK.
-foreach(name drill_string drilling goodput_against_hops whole_system string_scale faults)
+foreach(name drill_string drilling goodput_against_hops whole_system string_scale faults motor)
   set(t services_test_${name})
   add_executable(${t} test_${name}.cpp)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR})
@@ -16,6 +16,8 @@ foreach(name drill_string drilling goodput_against_hops whole_system string_scal
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "services;dds" TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
+
+target_link_libraries(services_test_motor PRIVATE ridanet_bha)  # signs its commands
 
 # A string across three "hosts" (network namespaces on a bridge) inside the test's own sandbox
 # (tests/support/hosts_sandbox.sh 3): each gtest case gets a fresh one.
