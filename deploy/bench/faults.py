@@ -9,7 +9,8 @@ one kind of fault into it while it runs, and reports per fault:
     V stops sending to it);
   - rejoin: from the restart (or SIGCONT) to the first "neighbour V alive again" line;
 and per run: `ridanet verify` (the surface's log against the capsule's: missing = samples
-unaccounted, duplicates, backfilled), the summary's fidelity block and max lag.
+unaccounted, duplicates, backfilled), the summary's fidelity block and max lag, the backfill
+ranges asked again (and redundant answers) and the navigator's command re-sends.
 
 Times are stamped here, on CLOCK_MONOTONIC, as the lines appear in the logs (polled every
 10 ms: the figures are good to about 10 ms). Standard library only.
@@ -38,6 +39,7 @@ import time
 
 NOT_ALIVE = re.compile(r"station (\d+): neighbour (\d+) not alive")
 ALIVE_AGAIN = re.compile(r"station (\d+): neighbour (\d+) alive again")
+BACKFILL_FINAL = re.compile(r"backfill requests (\d+) \(asked again (\d+), redundant answers (\d+)")
 ROUTE = re.compile(r"station (\d+): route change \((uplink|downlink)\) at ([0-9.]+) s: (\d+) -> (\d+)")
 
 
@@ -317,6 +319,22 @@ def run_case(a):
         result["motor_accepted"] = s.get("motor", {}).get("accepted")
     except (FileNotFoundError, json.JSONDecodeError) as e:
         result["summary_error"] = str(e)
+    # Re-asks of backfill (the surface's final line) and re-sends of the R-IDA command
+    # (navigator.json): what the string's losses on the downlink cost.
+    for path in glob.glob(os.path.join(run_dir, "logs", "relay-*.log")):
+        for line in open(path, errors="replace"):
+            m = BACKFILL_FINAL.search(line)
+            if m:
+                result["backfill_requests"] = int(m.group(1))
+                result["backfill_reasked"] = int(m.group(2))
+                result["backfill_redundant"] = int(m.group(3))
+    try:
+        nj = json.load(open(os.path.join(run_dir, "navigator.json")))
+        result["commands"] = {k: nj.get(k) for k in ("commands_sent", "commands_resent",
+                                                     "commands_acknowledged",
+                                                     "commands_abandoned")}
+    except (FileNotFoundError, json.JSONDecodeError):
+        pass
     if a.case == "capsule":
         # The capsule's downtime: model time with no sample at all (what the navigator consumed,
         # in sequence order: the sequence goes on after the restart, the sample times jump).
@@ -365,7 +383,10 @@ def report(r):
         print(f"  sample time gaps (capsule down): {r['sample_time_gaps']}")
     print(f"  fidelity {r.get('fidelity')} max lag {r.get('max_lag_s')} s; nav {r.get('nav')}; "
           f"motor accepted {r.get('motor_accepted')}; launcher exit "
-          f"{r.get('launcher_exit', 0)}", flush=True)
+          f"{r.get('launcher_exit', 0)}")
+    print(f"  backfill requests {r.get('backfill_requests')} (asked again "
+          f"{r.get('backfill_reasked')}, redundant answers {r.get('backfill_redundant')}); "
+          f"commands {r.get('commands')}", flush=True)
 
 
 # --- the hosts' link (tc inside the sandbox) ---------------------------------------------------

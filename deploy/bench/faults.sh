@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # deploy/bench/faults.sh [VENDOR...] — the fault campaign (issue 14 part 4, BENCHMARKS.md
-# section 8): the whole system (`ridanet up --source capsule`) under
+# section 10): the whole system (`ridanet up --source capsule`) under
 #   storm        SIGKILL of a random middle relay every 2 s for 60 s, each started again at once
 #   freeze S     SIGSTOP of relay 3 for S s (1 s lease: 3 s and 12 s, past the 5 s backfill delay)
 #   starve P     relay 3 held to P % of one core (cgroup v1 cpu.cfs_quota_us) for 30 s

@@ -1,5 +1,5 @@
 // Faults in a running whole system (`ridanet up --source capsule`), CI-sized (issue 14 part 4;
-// the long campaign is deploy/bench/faults.sh, BENCHMARKS.md section 8). Each case in its own
+// the long campaign is deploy/bench/faults.sh, BENCHMARKS.md section 10). Each case in its own
 // network namespace. Proven against the capsule's own SD-card log (`ridanet verify`: nothing
 // the capsule logged is missing at the surface, nothing arrives twice, every delivered sample
 // is the logged one bit for bit) and the run's promise ledger (no neighbour's promise broken).
