@@ -45,6 +45,13 @@ std::optional<MotorCommand> CommandRetry::due(std::int64_t now_ns) {
   return pending_;
 }
 
+void CommandRetry::abandon() {
+  if (!pending_) return;
+  pending_.reset();
+  outcome_ = Outcome::abandoned;
+  ++abandoned_;
+}
+
 std::int64_t CommandRetry::next_due_ns() const {
   if (!pending_) return std::numeric_limits<std::int64_t>::max();
   return std::min(next_ns_, give_up_ns_);

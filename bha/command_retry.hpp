@@ -34,6 +34,8 @@ class CommandRetry {
   Outcome on_status(const MotorStatus& s);
   // The copy to send again at `now_ns`, if one is due.
   std::optional<MotorCommand> due(std::int64_t now_ns);
+  // The caller gives the pending command up (its rotation would no longer fit).
+  void abandon();
   // When due() next has something to do (INT64_MAX: nothing pending).
   [[nodiscard]] std::int64_t next_due_ns() const;
 

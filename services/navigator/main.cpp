@@ -402,9 +402,27 @@ int run(const Options& o, kit::ServiceRun& svc) {
     {
       std::lock_guard lk(retry_mu);
       if (auto again = retry.due(now_mono)) {
-        cmd_out.write(*again);
-        fmt::print(stderr, "navigator: R-IDA command {} sent again (no verdict seen)\n",
-                   again->command_id);
+        // With the rig's schedule: not once the rotation would no longer end within this stop
+        // (it would spin the motor on top of the string's rotation, as at issue above).
+        bool in_stop = true;
+        if (plan) {
+          const double now_s = static_cast<double>(clock->now()) * 1e-9;
+          const auto here = plan->point_at(now_s);
+          const auto after = plan->point_at(now_s + again->duration_s);
+          in_stop = here.phase == nav::DrillingPhase::kStop &&
+                    after.phase == nav::DrillingPhase::kStop && after.stand == here.stand;
+        }
+        if (in_stop) {
+          cmd_out.write(*again);
+          fmt::print(stderr, "navigator: R-IDA command {} sent again (no verdict seen)\n",
+                     again->command_id);
+        } else {
+          retry.abandon();
+          fmt::print(stderr,
+                     "navigator: R-IDA command {} not sent again: drilling resumes before the "
+                     "rotation would end (the rig's schedule)\n",
+                     again->command_id);
+        }
       }
       next_retry_mono = retry.next_due_ns();
     }

@@ -84,6 +84,11 @@ TEST(CommandRetry, BacksOffAndGivesUpAtTheDeadline) {
   EXPECT_EQ(at, (std::vector<std::int64_t>{2 * kS, 6 * kS, 14 * kS, 30 * kS}));
   EXPECT_EQ(retry.outcome(), CommandRetry::Outcome::abandoned);
   EXPECT_EQ(retry.abandoned(), 1u);
+  // Given up by the caller (the rig's schedule): nothing more is sent.
+  retry.sent(rida(6), 200 * kS, 260 * kS);
+  retry.abandon();
+  EXPECT_FALSE(retry.due(210 * kS).has_value());
+  EXPECT_EQ(retry.abandoned(), 2u);
 }
 
 TEST(CommandRetry, ARejectionStopsTheResendsAndOtherCommandsStatusesAreIgnored) {
