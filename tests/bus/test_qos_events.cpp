@@ -325,6 +325,8 @@ TEST_P(QosEvents, ManualLivelinessIsKeptByAssertionsWithoutSamples) {
     peer.signal(SIGUSR1);  // one sample
     ASSERT_TRUE(r.wait_for_liveliness(back, in(5s)))
         << "the writer did not come back with a sample";
+    // The liveliness event may come before the sample reaches the queue.
+    ASSERT_TRUE(r.wait_for_samples(1, in(5s))) << "the sample that brought it back never came";
   }
   std::printf("%s: alive again %.0f ms after SIGCONT\n", pair_name({GetParam(), 0}).c_str(),
               std::chrono::duration<double, std::milli>(bus::Clock::now() - resumed).count());
