@@ -189,10 +189,6 @@ void ConservativeStation::set_absent_at_start(int neighbour, TimeNs now_ns) {
   touch();
 }
 
-TimeNs ConservativeStation::data_towards(const Promise& p, int from, int to) {
-  return from < to ? p.uplink_ns : p.downlink_ns;
-}
-
 // Its own shape: the engine's, with a death to come and the join cap in its own bounds (no
 // input can move them).
 PromiseShape ConservativeStation::own_shape() const {
@@ -235,9 +231,9 @@ bool ConservativeStation::all_present() const {
 // not have handled when it wrote (those ending after what it had decided, which we hold
 // because per-sender order hands us every frame before the promise that follows it). The
 // published promise is a bound too, so the larger of the two holds.
-Promise ConservativeStation::derive(const NeighbourView& v, int k) const {
+std::pair<Promise, Promise> ConservativeStation::derive(const NeighbourView& v, int k) const {
   const PromiseMessage& m = v.last;
-  if (!m.derived) return m.promise;
+  if (!m.derived) return {m.promise, m.promise};
   const int me = config_.index;
   PromiseInputs in{kNever, kNever, kNever, kNever, kNever};
   for (const InputPromise& e : m.inputs) {
@@ -245,20 +241,34 @@ Promise ConservativeStation::derive(const NeighbourView& v, int k) const {
     TimeNs d = e.data_ns;
     if (e.station == me) {
       a = std::max(a, self_view_.any_ns);
-      d = std::max(d, data_towards(self_view_, me, k));
+      d = std::max(d, data_from(me, k));
     } else if (const NeighbourView* n = known(e.station); n && e.station != k) {
       a = std::max(a, n->view.any_ns);
-      d = std::max(d, data_towards(n->view, e.station, k));
+      d = std::max(d, data_from(e.station, k));
     }
     in.any_in_ns = std::min(in.any_in_ns, a);
     (e.station < k ? in.uplink_in_ns : in.downlink_in_ns) =
         std::min(e.station < k ? in.uplink_in_ns : in.downlink_in_ns, d);
   }
-  Promise p = min_of(promise_of(m.shape, in), {m.horizon_ns, m.horizon_ns, m.horizon_ns});
+  const Promise cap{m.horizon_ns, m.horizon_ns, m.horizon_ns};
+  Promise p = min_of(promise_of(m.shape, in), cap);
+  Promise o = min_of(others_of(m.shape, in), cap);
   for (const RecentFrame& f : recent_)
-    if (f.end_ns > m.decided_ns && f.station != k)
+    if (f.end_ns > m.decided_ns && f.station != k) {
       p = min_of(p, reaction_to(m.shape, f.end_ns, f.head));
-  return at_least(p, m.promise);
+      o = min_of(o, others_reaction_to(m.shape, f.end_ns, f.head));
+    }
+  return {at_least(p, m.promise), at_least(o, m.promise)};
+}
+
+// Data frames station `from` (itself or a present neighbour) may still send to station `to`,
+// as its derived views say: to its next hop its promise, to another station its `others`.
+TimeNs ConservativeStation::data_from(int from, int to) const {
+  if (from == config_.index) return data_to(self_shape_, self_view_, self_others_, from, to);
+  const NeighbourView* n = known(from);
+  if (!n) return 0;
+  static const PromiseShape kAnyHop;
+  return data_to(n->last.derived ? n->last.shape : kAnyHop, n->view, n->others, from, to);
 }
 
 // What a neighbour that knows its inputs as it does would derive from message m of its own.
@@ -303,8 +313,8 @@ PromiseInputs ConservativeStation::self_inputs() const {
   for (const auto& [index, v] : neighbours_) {
     if (!v.present) continue;
     in.any_in_ns = std::min(in.any_in_ns, v.view.any_ns);
-    if (index < me) in.uplink_in_ns = std::min(in.uplink_in_ns, v.view.uplink_ns);
-    if (index > me) in.downlink_in_ns = std::min(in.downlink_in_ns, v.view.downlink_ns);
+    if (index < me) in.uplink_in_ns = std::min(in.uplink_in_ns, data_from(index, me));
+    if (index > me) in.downlink_in_ns = std::min(in.downlink_in_ns, data_from(index, me));
   }
   return in;
 }
@@ -319,9 +329,10 @@ void ConservativeStation::refresh() {
   dirty_ = false;
   const Promise never = never_promise();
   const PromiseShape shape = own_shape();
+  self_shape_ = shape;
   for (auto& [index, v] : neighbours_)
-    v.view = v.present && v.last.derived ? never : v.last.promise;
-  self_view_ = never;
+    v.view = v.others = v.present && v.last.derived ? never : v.last.promise;
+  self_view_ = self_others_ = never;
   std::size_t rounds = 0;
   const std::size_t limit = neighbours_.size() + 3;
   // Sweeps in string order, up and down in turn: uplink bounds flow from lower indices,
@@ -335,23 +346,30 @@ void ConservativeStation::refresh() {
             [](const auto& a, const auto& b) { return a.first < b.first; });
   auto update = [&](const std::pair<int, NeighbourView*>& node) {
     if (!node.second) {
-      Promise self = finished_ ? never : promise_of(shape, self_inputs());
-      if (published_) self = at_least(self, published_->promise);
-      if (self == self_view_) return false;
+      const PromiseInputs in = self_inputs();
+      Promise self = finished_ ? never : promise_of(shape, in);
+      Promise others = finished_ ? never : others_of(shape, in);
+      if (published_) {
+        self = at_least(self, published_->promise);
+        others = at_least(others, published_->promise);
+      }
+      if (self == self_view_ && others == self_others_) return false;
       self_view_ = self;
+      self_others_ = others;
       return true;
     }
-    const Promise p = derive(*node.second, node.first);
-    if (p == node.second->view) return false;
+    const auto [p, o] = derive(*node.second, node.first);
+    if (p == node.second->view && o == node.second->others) return false;
     node.second->view = p;
+    node.second->others = o;
     return true;
   };
   for (bool changed = true; changed; ++rounds) {
     changed = false;
     if (rounds > limit) {
       // Cannot happen with positive lookaheads; should it, the published promises are bounds.
-      for (auto& [index, v] : neighbours_) v.view = v.last.promise;
-      self_view_ = published_ ? published_->promise : engine_.promise(self_inputs());
+      for (auto& [index, v] : neighbours_) v.view = v.others = v.last.promise;
+      self_view_ = self_others_ = published_ ? published_->promise : engine_.promise(self_inputs());
       break;
     }
     if (rounds % 2 == 0) {
@@ -388,7 +406,7 @@ void ConservativeStation::find_causes(int node) {
       const int data_comp = e.station < k ? 1 : 2;
       for (int part = 0; part < 2; ++part) {
         const TimeNs listed = part == 0 ? e.any_ns : e.data_ns;
-        const TimeNs f = part == 0 ? fresh.any_ns : data_towards(fresh, e.station, k);
+        const TimeNs f = part == 0 ? fresh.any_ns : data_from(e.station, k);
         if (f <= listed) continue;  // its own message's term
         PromiseInputs in{kNever, kNever, kNever, kNever, kNever};
         if (part == 0)
@@ -414,7 +432,7 @@ void ConservativeStation::find_causes(int node) {
       const Promise fresh = known ? (mine ? self_view_ : it->second.view) : Promise{-1, -1, -1};
       if (fresh.any_ns <= e.any_ns) in.any_in_ns = std::min(in.any_in_ns, e.any_ns);
       TimeNs& d = e.station < k ? in.uplink_in_ns : in.downlink_in_ns;
-      if (data_towards(fresh, e.station, k) <= e.data_ns) d = std::min(d, e.data_ns);
+      if ((known ? data_from(e.station, k) : TimeNs{-1}) <= e.data_ns) d = std::min(d, e.data_ns);
     }
     Promise p = min_of(promise_of(m.shape, in), {m.horizon_ns, m.horizon_ns, m.horizon_ns});
     for (const RecentFrame& f : recent_)
@@ -571,8 +589,7 @@ PromiseMessage ConservativeStation::current_message() const {
   m.decided_ns = decided_ns_;
   m.horizon_ns = horizon_ns();
   for (const auto& [index, v] : neighbours_)
-    if (v.present)
-      m.inputs.push_back({index, v.view.any_ns, data_towards(v.view, index, config_.index)});
+    if (v.present) m.inputs.push_back({index, v.view.any_ns, data_from(index, config_.index)});
   return m;
 }
 

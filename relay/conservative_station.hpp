@@ -16,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "relay/promise.hpp"
@@ -164,7 +165,8 @@ class ConservativeStation {
     // Decided without it up to here (voided: up to decided_ns_, which grows while it is gone).
     TimeNs silent_through_ns = std::numeric_limits<TimeNs>::min();
     PromiseMessage last;
-    Promise view;  // derived: the latest promise its message and what we know allow
+    Promise view;    // derived: the latest promise its message and what we know allow
+    Promise others;  // the same for its data frames to a station other than its next hop
     std::array<Cause, 3> cause;
   };
   // A frame heard or sent, as far as a neighbour's reaction to it goes.
@@ -177,7 +179,9 @@ class ConservativeStation {
   void record(const AirFrame& frame);
   void refresh();
   [[nodiscard]] PromiseShape own_shape() const;
-  [[nodiscard]] Promise derive(const NeighbourView& v, int k) const;
+  // Its promise and its `others` (relay/promise.hpp, others_of).
+  [[nodiscard]] std::pair<Promise, Promise> derive(const NeighbourView& v, int k) const;
+  [[nodiscard]] TimeNs data_from(int from, int to) const;
   [[nodiscard]] PromiseInputs self_inputs() const;
   void find_causes(int node);
   [[nodiscard]] int root_of(Cause c);
@@ -193,7 +197,6 @@ class ConservativeStation {
   [[nodiscard]] PromiseMessage current_message() const;
   void need_of(PromiseMessage& m);
   [[nodiscard]] bool relevant_change(const PromiseMessage& cur, int waiter, TimeNs need) const;
-  [[nodiscard]] static TimeNs data_towards(const Promise& p, int from, int to);
 
   StationConfig config_;
   Station engine_;
@@ -217,6 +220,8 @@ class ConservativeStation {
   std::vector<std::size_t> open_voids_;  // indices into c_.voids still waiting for their end
   std::deque<RecentFrame> recent_;       // frames a neighbour may not have handled yet
   Promise self_view_;                    // its own promise from the derived views
+  Promise self_others_;                  // and to stations other than its next hops
+  PromiseShape self_shape_;              // its shape as of the last refresh
   TimeNs max_horizon_published_ = 0;     // liveliness changes reach the engine no sooner
   bool finishing_ = false;               // its need is the run's end alone
   // The derived views are recomputed only when something they rest on moved (touch()); a

@@ -60,4 +60,35 @@ Promise reaction_to(const PromiseShape& s, TimeNs end_ns, std::span<const std::u
   return {std::min(data, end_ns + kReactionLookahead_ns), data, data};
 }
 
+Promise others_of(const PromiseShape& s, const PromiseInputs& in) {
+  Promise p = promise_of(s, in);
+  if (s.digimesh) return p;
+  const TimeNs end_up = saturating_add(in.uplink_in_ns, s.min_data_ns);
+  const TimeNs end_down = saturating_add(in.downlink_in_ns, s.min_data_ns);
+  const TimeNs after_ack = s.in_flight ? saturating_add(in.any_in_ns, kAfterAck_ns) : kNeverNs;
+  const TimeNs from_up = std::min(saturating_add(end_up, s.forward_ns), after_ack);
+  const TimeNs from_down = std::min(saturating_add(end_down, s.forward_ns), after_ack);
+  if (s.uplink_hop >= 0)
+    p.uplink_ns = std::min(s.own.uplink_ns, saturating_add(from_up, s.reroute_ns));
+  if (s.downlink_hop >= 0)
+    p.downlink_ns = std::min(s.own.downlink_ns, saturating_add(from_down, s.reroute_ns));
+  return p;
+}
+
+Promise others_reaction_to(const PromiseShape& s, TimeNs end_ns,
+                           std::span<const std::uint8_t> psdu) {
+  Promise p = reaction_to(s, end_ns, psdu);
+  if (s.digimesh) return p;
+  if (s.uplink_hop >= 0) p.uplink_ns = saturating_add(p.uplink_ns, s.reroute_ns);
+  if (s.downlink_hop >= 0) p.downlink_ns = saturating_add(p.downlink_ns, s.reroute_ns);
+  return p;
+}
+
+TimeNs data_to(const PromiseShape& s, const Promise& promise, const Promise& others, int from,
+               int to) {
+  if (from < to)
+    return s.uplink_hop < 0 || s.uplink_hop == to ? promise.uplink_ns : others.uplink_ns;
+  return s.downlink_hop < 0 || s.downlink_hop == to ? promise.downlink_ns : others.downlink_ns;
+}
+
 }  // namespace ridanet::relay

@@ -48,6 +48,14 @@ struct PromiseShape {
   TimeNs min_data_ns = 0;  // shortest data frame a neighbour can address to it
   TimeNs forward_ns = 0;   // end of a data frame addressed here -> soonest data frame it releases
   std::uint16_t address = 0;  // its 16-bit short address (what frames addressed here carry)
+  // Whom its data frames go to: its next hop up and down (-1: any neighbour, e.g. while a hop
+  // is down and probes may go to it). A frame to another station needs a route change first,
+  // and that only a MAC failure brings (all retries unanswered, relay/route_table.hpp) or a
+  // liveliness change (a death is in `own`, a return comes after its horizon): at least
+  // `reroute_ns` after the first attempt to the hop it has now.
+  int uplink_hop = -1;
+  int downlink_hop = -1;
+  TimeNs reroute_ns = 0;
   friend bool operator==(const PromiseShape&, const PromiseShape&) = default;
 };
 
@@ -89,5 +97,17 @@ inline constexpr TimeNs kJoinHorizon_ns = 200'000'000;
 // react to.
 [[nodiscard]] Promise reaction_to(const PromiseShape& shape, TimeNs frame_end_ns,
                                   std::span<const std::uint8_t> psdu);
+
+// The same two bounds for its data frames to a station other than its next hop (uplink and
+// downlink components; `any` as promise_of's): what its own state fixes stays, what its inputs
+// and reactions bring comes a reroute later. Equal to promise_of where the hop is -1.
+[[nodiscard]] Promise others_of(const PromiseShape& shape, const PromiseInputs& in);
+[[nodiscard]] Promise others_reaction_to(const PromiseShape& shape, TimeNs frame_end_ns,
+                                         std::span<const std::uint8_t> psdu);
+
+// Its data frames to station `to` (it is station `from`), given its promise and others_of:
+// up when from < to, down otherwise.
+[[nodiscard]] TimeNs data_to(const PromiseShape& shape, const Promise& promise,
+                             const Promise& others, int from, int to);
 
 }  // namespace ridanet::relay

@@ -1394,6 +1394,22 @@ PromiseShape Station::promise_shape(TimeNs submit_uplink_ns, TimeNs submit_downl
   s.min_data_ns = min_data_airtime_ns_;
   s.forward_ns = min_forward_ns_;
   s.address = config_.address;
+  if (!dm_) {
+    // With every hop up, data frames go to the current one (no probes); to another only after
+    // a MAC failure: every transmission of a frame unanswered (the shortest frame, its ACK
+    // wait, then a CCA and the turnaround before the next), relay/route_table.hpp.
+    auto hop_of = [&](Direction d) {
+      const int current = routes_.current(d);
+      if (current < 0) return -1;
+      for (int c : routes_.candidates(d))
+        if (!routes_.is_up(d, c)) return -1;
+      return current;
+    };
+    s.uplink_hop = hop_of(Direction::uplink);
+    s.downlink_hop = hop_of(Direction::downlink);
+    s.reroute_ns = static_cast<TimeNs>(config_.csma.mac_max_frame_retries + 1) *
+                   (min_data_airtime_ns_ + mac::kAckWait_ns + kSubmitLookahead_ns);
+  }
   const TimeNs after_submit = submit_lookahead_ns(submit_octets);
   const TimeNs up = std::min(own.data_ns, saturating_add(submit_uplink_ns, after_submit));
   const TimeNs down = std::min(own.data_ns, saturating_add(submit_downlink_ns, after_submit));

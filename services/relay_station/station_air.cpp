@@ -41,6 +41,9 @@ void put_promise(RadioFrame& r, const relay::PromiseMessage& m) {
   r.min_data_ns = to_wire(m.shape.min_data_ns);
   r.forward_ns = to_wire(m.shape.forward_ns);
   r.address = m.shape.address;
+  r.uplink_hop = m.shape.uplink_hop;
+  r.downlink_hop = m.shape.downlink_hop;
+  r.reroute_ns = to_wire(m.shape.reroute_ns);
   r.input_station.reserve(m.inputs.size());
   for (const relay::InputPromise& e : m.inputs) {
     r.input_station.push_back(static_cast<uint32_t>(e.station));
@@ -68,6 +71,9 @@ relay::PromiseMessage get_promise(const RadioFrame& f) {
   m.shape.min_data_ns = to_model(f.min_data_ns);
   m.shape.forward_ns = to_model(f.forward_ns);
   m.shape.address = f.address;
+  m.shape.uplink_hop = f.uplink_hop;
+  m.shape.downlink_hop = f.downlink_hop;
+  m.shape.reroute_ns = to_model(f.reroute_ns);
   m.inputs.reserve(f.input_station.size());
   for (std::size_t k = 0; k < f.input_station.size(); ++k)
     m.inputs.push_back({static_cast<int>(f.input_station[k]), to_model(f.input_any_ns[k]),

@@ -289,7 +289,6 @@ TEST(Station, FramesLaterThanTheLookaheadAreCountedAndStillReceived) {
   EXPECT_EQ(st.delivered, 15u);  // a light stream: no CCA ever needed the late frames
 }
 
-
 TEST(Station, GarbageFromTheAirNeverCrashesAndIsCounted) {
   auto cfgs = two_stations();
   Station surface(cfgs[1]);
@@ -326,7 +325,6 @@ TEST(Station, GarbageFromTheAirNeverCrashesAndIsCounted) {
   EXPECT_TRUE(rs.delivered.empty());
 }
 
-
 TEST(Station, CorruptionTheFcsMissesIsCaughtByTheSurfaceCrc) {
   // A data frame whose MAC FCS is valid but whose IMU packet was corrupted before the FCS was
   // computed (what a 1-in-65536 FCS miss, or a relay MCU fault, looks like to the surface).
@@ -359,7 +357,6 @@ TEST(Station, CorruptionTheFcsMissesIsCaughtByTheSurfaceCrc) {
   EXPECT_EQ(st.undetected_corrupted, 0u);
 }
 
-
 // With every next hop's liveliness lost there is nothing to probe: the station holds its queue
 // and sleeps (no event) until a neighbour's liveliness returns, then sends at once. (It used to
 // reschedule its MAC 1 ns ahead for ever: a host spinning at 100 % CPU.)
@@ -384,6 +381,45 @@ TEST(Station, AllHopsWithoutLivelinessHoldTheQueueWithoutSpinning) {
   run_alone(bha, rb, 5'100'000'000);
   ASSERT_FALSE(rb.frames.empty());
   EXPECT_GE(rb.frames.front().start_ns, 5'000'000'000);
+}
+
+// Derived promises tell a neighbour other than the next hop that no data frame reaches it before
+// a route change, and none comes sooner than PromiseShape::reroute_ns after the first attempt
+// to the hop in use (every transmission of a frame unanswered: airtime, ACK wait, CCA and
+// turnaround, 802.15.4-2006 7.5.6.4). A BHA whose nearest hop never answers: its frames go to
+// station 1 until two of them have failed (failures_before_reroute), then to station 2.
+TEST(Station, ARouteChangeComesNoSoonerThanThePromisedReroute) {
+  Scenario sc = default_scenario();
+  sc.stations = 3;
+  StationConfigOptions o;
+  o.uart = false;
+  const auto cfgs = derive_station_configs(sc, o);
+  ASSERT_EQ(cfgs[0].route.failures_before_reroute, 2);
+  Station bha(cfgs[0]);
+  const PromiseShape before = bha.promise_shape(kNever, kNever);
+  ASSERT_EQ(before.uplink_hop, 1);
+  // Independent: 4 transmissions (macMaxFrameRetries 3), each the shortest data frame (11-octet
+  // PSDU with the 6-octet PHY header: 17 octets), its ACK wait, a CCA and the turnaround.
+  EXPECT_EQ(before.reroute_ns, 4 * (17 * kOctet + kAckWait + kCca + kTurnaround));
+  Recorder rec;
+  ASSERT_TRUE(bha.submit_uplink(0, std::vector<std::uint8_t>(20, 1)));
+  ASSERT_TRUE(bha.submit_uplink(0, std::vector<std::uint8_t>(20, 2)));
+  run_alone(bha, rec, 1'000'000'000);
+  auto to = [&](const AirFrame& f) {
+    return static_cast<std::uint16_t>(f.psdu[5] | (f.psdu[6] << 8));
+  };
+  std::vector<AirFrame> to_1;
+  const AirFrame* to_2 = nullptr;
+  for (const AirFrame& f : rec.frames) {
+    if (to(f) == cfgs[1].address) to_1.push_back(f);
+    if (to(f) == cfgs[2].address && !to_2) to_2 = &f;
+  }
+  ASSERT_EQ(to_1.size(), 8u) << "two frames, four transmissions each, to the silent hop";
+  ASSERT_NE(to_2, nullptr) << "never routed around the silent hop";
+  // The second frame's first attempt is the fifth transmission.
+  EXPECT_GE(to_2->start_ns - to_1[4].start_ns, before.reroute_ns);
+  EXPECT_EQ(bha.promise_shape(kNever, kNever).uplink_hop, -1)
+      << "with a hop down a probe may go to it: any neighbour";
 }
 
 }  // namespace
