@@ -416,9 +416,10 @@ TEST(Replay, RefusesBytesThatAreNotTheType) {
     // Body: ids, times, power, channel, psdu (length at 32), then the promise fields (four
     // u64, 8-aligned), the sender's firmware (one octet) and how the promise was made, from
     // the promise fields' start P: need_from at P+36, promise_derived P+40, five u64 from P+48,
-    // in_flight and digimesh P+88, two u64 from P+96, address P+112, and the three input
-    // sequences' lengths (empty) at P+116, P+120, P+124.
-    const std::size_t body = (36 + psdu_len + 7) / 8 * 8 + 128;
+    // in_flight and digimesh P+88, two u64 from P+96, address P+112, the next hops (two i32)
+    // at P+116 and P+120, reroute_ns (u64) at P+128, and the three input sequences' lengths
+    // (empty) at P+136, P+140, P+144.
+    const std::size_t body = (36 + psdu_len + 7) / 8 * 8 + 148;
     std::vector<uint8_t> d(4 + body, 0);
     d[1] = 0x01;                                 // XCDR1 little-endian
     d[4 + 32] = static_cast<uint8_t>(psdu_len);  // psdu length (body offset 32)
