@@ -1,8 +1,9 @@
 // Whether a neighbour counts as alive: DDS's liveliness of its air writers, checked against its
 // samples. A neighbour is alive while DDS says one of its writers is, or while its samples still
-// come (one delivered within half a lease: a live station writes at least every third of one,
-// its keep-alive). So a loss the vendor reports while they come is not believed until they stop:
-// Fast DDS 2.9 was seen to report a writer not alive for good while its samples kept coming
+// come (one delivered within five sixths of a lease: a live station writes a sample at least
+// every two thirds of one and asserts its liveliness in between, station_air.hpp; the last
+// sixth is for delivery). So a loss the vendor reports while they come is not believed until they
+// stop: Fast DDS 2.9 was seen to report a writer not alive for good while its samples kept coming
 // (its lease timer and a data assertion reported from two threads, the loss last;
 // BENCHMARKS.md section 10). A real loss is reported a whole lease after the last sample, so it
 // is never overruled, nor delayed.
@@ -16,7 +17,8 @@ namespace ridanet::station {
 
 class NeighbourLiveliness {
  public:
-  explicit NeighbourLiveliness(int64_t lease_ns) : window_ns_(lease_ns / 2) {}
+  explicit NeighbourLiveliness(int64_t lease_ns) : window_ns_(lease_ns * 5 / 6) {}
+  [[nodiscard]] int64_t window_ns() const { return window_ns_; }
 
   struct Verdict {
     bool alive = false;

@@ -1,8 +1,9 @@
 // A neighbour's liveliness against its samples (services/relay_station/neighbour_liveliness.hpp),
-// with the 1 s lease of topics::kStationLease and a neighbour writing at least every 1/3 s (its
-// keep-alive). The first case is what the Fast DDS freeze run showed (BENCHMARKS.md section
-// 10): the thawed relay got "neighbour 1 not alive" with its last sample 0.000 s before, and
-// no "alive again" for the rest of the run while neighbour 1's samples kept coming.
+// with the 1 s lease of topics::kStationLease and a neighbour writing a sample at least every
+// 2/3 s (station_air.hpp: liveliness assertions in between), judged within 5/6 s. The first case is
+// what the Fast DDS freeze run showed (BENCHMARKS.md section 10): the thawed relay got "neighbour 1
+// not alive" with its last sample 0.000 s before, and no "alive again" for the rest of the run
+// while neighbour 1's samples kept coming.
 #include <gtest/gtest.h>
 
 #include "services/relay_station/neighbour_liveliness.hpp"
@@ -12,10 +13,12 @@ using ridanet::station::NeighbourLiveliness;
 namespace {
 constexpr int64_t kMs = 1'000'000;
 constexpr int64_t kLease = 1000 * kMs;
+constexpr int64_t kWindow = 833'333'333;  // five sixths of the lease
 }  // namespace
 
 TEST(NeighbourLiveliness, AStaleLossWhileSamplesComeIsOverruledUntilTheyStop) {
   NeighbourLiveliness j(kLease);
+  ASSERT_EQ(j.window_ns(), kWindow);
   j.begin();
   EXPECT_TRUE(j.judge(1, true, true, 0, 0).alive);
   // DDS reports it not alive for good at 5 s; its samples keep coming every 300 ms.
@@ -25,12 +28,12 @@ TEST(NeighbourLiveliness, AStaleLossWhileSamplesComeIsOverruledUntilTheyStop) {
     EXPECT_TRUE(v.alive) << "a neighbour whose samples come counted dead at " << t;
     EXPECT_TRUE(v.overruled);
     EXPECT_EQ(v.newly_overruled, t == 5000 * kMs);
-    EXPECT_EQ(j.next_check_ns(), t - 1 * kMs + kLease / 2);
+    EXPECT_EQ(j.next_check_ns(), t - 1 * kMs + kWindow);
   }
   EXPECT_EQ(j.overruled(), 1u);
-  // They stop (last at 8.9 s): dead half a lease later, when the check is due.
+  // They stop (last at 8.9 s): dead five sixths of a lease later, when the check is due.
   j.begin();
-  EXPECT_FALSE(j.judge(1, true, false, 8899 * kMs, 8899 * kMs + kLease / 2).alive);
+  EXPECT_FALSE(j.judge(1, true, false, 8899 * kMs, 8899 * kMs + kWindow).alive);
   EXPECT_EQ(j.next_check_ns(), std::numeric_limits<int64_t>::max());
 }
 
