@@ -9,6 +9,7 @@
 #include "nav/attitude.hpp"
 #include "nav/earth.hpp"
 #include "nav/imu_simulator.hpp"
+#include "nav/magnetometer_residuals.hpp"
 #include "nav/thesis_replica.hpp"
 
 namespace ridanet::nav {
@@ -218,21 +219,9 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
         MagnetometerConfig& mag = *sim.magnetometer;
         std::mt19937_64 mag_rng(derive_seed(seed, 0x3A6));
         std::normal_distribution<double> mag_n;  // own distribution: keeps the heading draws paired
-        // The capsule's magnetometer. Raw x/y hard iron of the capsule electronics (assumed
-        // 2 uT 1 sigma: it cancels under rotation, its size does not enter the result); the
-        // residuals that do not cancel at the ISCWSA MWD model's 1 sigma (nav/magnetic_survey.hpp).
-        const SurveySensorSigma iscwsa;
-        constexpr double kRawHardIron_ut = 2.0;
-        mag.params.hard_iron_ut =
-            Eigen::Vector3d(kRawHardIron_ut * mag_n(mag_rng), kRawHardIron_ut * mag_n(mag_rng),
-                            iscwsa.bias_ut * mag_n(mag_rng));
-        Eigen::Matrix3d soft = Eigen::Matrix3d::Identity();
-        for (int i = 0; i < 3; ++i) soft(i, i) += iscwsa.scale * mag_n(mag_rng);
-        for (int i = 0; i < 3; ++i) {
-          for (int j = i + 1; j < 3; ++j) soft(i, j) = soft(j, i) = iscwsa.scale * mag_n(mag_rng);
-        }
-        mag.params.soft_iron = soft;
-        mag.params.axial_interference_ut = iscwsa.axial_ut * mag_n(mag_rng);
+        // The capsule's magnetometer: raw hard iron and the ISCWSA residuals
+        // (nav/magnetometer_residuals.hpp).
+        draw_magnetometer_residuals(mag.params, SurveySensorSigma{}, mag_rng, mag_n);
         // The thesis gives no Memsense magnetometer noise: the ADIS16488A's stands in.
         if (!(mag.params.noise_ut > 0.0)) {
           const ImuPreset adis = adis16488a_preset();

@@ -15,6 +15,7 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <random>
 #include <set>
 
 #include "bha/capsule_engine.hpp"
@@ -23,9 +24,11 @@
 #include "nav/attitude.hpp"
 #include "nav/drilling_motion.hpp"
 #include "nav/hole_direction.hpp"
+#include "nav/imu_error_model.hpp"
 #include "nav/imu_preset.hpp"
 #include "nav/imu_simulator.hpp"
 #include "nav/magnetometer_model.hpp"
+#include "nav/magnetometer_residuals.hpp"
 #include "nav/record_reader.hpp"
 #include "relay/scenario.hpp"
 #include "services/kit/drilling_plan_options.hpp"
@@ -58,6 +61,7 @@ struct Options {
   double lon_deg = nav::kThesisLabLongitude_deg;
   double height_m = nav::kThesisLabHeight_m;
   double declination_deg = nav::kThesisDeclination_deg;
+  std::string magnetometer_residuals = "iscwsa";
   double roll_deg = 0.0, pitch_deg = 0.0, azimuth_deg = nav::kThesisAzimuth_deg;
   double backfill_per_output = 2.0;  // re-sent samples per output interval, at most
   std::string record;                // replay this recorded file instead of the sensor model
@@ -158,6 +162,13 @@ bha::CapsuleEngineConfig engine_config(const Options& o, const relay::PacketForm
                                             o.declination_deg * kDeg);
   mag.params.noise_ut = s.preset.mag_noise_ut;
   mag.params.lsb_ut = s.preset.mag_lsb_ut;
+  // A calibrated tool's residuals, which the navigator's alignment budget claims
+  // (nav/magnetometer_residuals.hpp); "none": a perfect magnetometer but for its noise.
+  if (o.magnetometer_residuals == "iscwsa") {
+    std::mt19937_64 rng(nav::derive_seed(o.seed, 0x3A6));
+    std::normal_distribution<double> n;
+    nav::draw_magnetometer_residuals(mag.params, nav::SurveySensorSigma{}, rng, n);
+  }
   s.magnetometer = mag;
   return c;
 }
@@ -340,6 +351,11 @@ int main(int argc, char** argv) {
   app.add_option("--lat-deg", o.lat_deg, "Latitude")->capture_default_str();
   app.add_option("--lon-deg", o.lon_deg, "Longitude")->capture_default_str();
   app.add_option("--height-m", o.height_m, "Height")->capture_default_str();
+  app.add_option("--magnetometer-residuals", o.magnetometer_residuals,
+                 "Magnetometer errors left after calibration: iscwsa (the ISCWSA MWD model's "
+                 "1 sigma, drawn from --seed) or none (noise only)")
+      ->check(CLI::IsMember({"iscwsa", "none"}))
+      ->capture_default_str();
   app.add_option("--declination-deg", o.declination_deg, "Magnetic declination, east +")
       ->capture_default_str();
   app.add_option("--roll-deg", o.roll_deg, "Base attitude: roll")->capture_default_str();
