@@ -72,7 +72,8 @@ class Writer {
   // True when every matched reliable reader acknowledged every sample within `timeout`.
   bool wait_for_acks(std::chrono::nanoseconds timeout) { return impl_->wait_for_acks(timeout); }
   // Manual-by-topic liveliness kept without writing a sample: the readers receive no data.
-  void assert_liveliness() { impl_->assert_liveliness(); }
+  // False when the vendor refused: the caller writes a sample instead.
+  [[nodiscard]] bool assert_liveliness() { return impl_->assert_liveliness(); }
   MatchStatus matched() const { return match_->status(); }
   bool wait_for_readers(int32_t n, Clock::time_point deadline) const {
     return match_->wait_for(n, deadline);

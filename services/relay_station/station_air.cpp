@@ -182,9 +182,10 @@ bool StationAir::sample_due(int64_t mono_ns) const {
   return mono_ns - last_write_mono_ns_ >= 2 * kKeepaliveAfterNs;
 }
 
-void StationAir::assert_liveliness(int64_t mono_ns) {
-  writer_.assert_liveliness();
+bool StationAir::assert_liveliness(int64_t mono_ns) {
+  if (!writer_.assert_liveliness()) return false;
   last_assert_mono_ns_ = mono_ns;
+  return true;
 }
 
 // An empty frame (airtime 0: never a radio frame) asserts the writer's liveliness. Writing is

@@ -43,8 +43,9 @@ class StationAir {
   // declared a writer not alive (a late assertion, a frozen process) takes it back only with a
   // sample (tests/bus/test_qos_events.cpp), so a silent station writes one that often.
   [[nodiscard]] bool sample_due(int64_t mono_ns) const;
-  // Keeps the air writer alive without a sample its neighbours would have to read.
-  void assert_liveliness(int64_t mono_ns);
+  // Keeps the air writer alive without a sample its neighbours would have to read; false when
+  // the vendor refused (the caller then writes its promise).
+  [[nodiscard]] bool assert_liveliness(int64_t mono_ns);
   // Before the run: a keep-alive carrying the earliest model time the station may start at (0
   // for a station of a run not started yet; a joining one's lower bound: set_prestart_ns), when
   // due or now.

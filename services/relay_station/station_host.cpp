@@ -384,8 +384,10 @@ struct StationHost::Impl {
       h.outbox.clear();
     } else if (m) {
       h.air->promise(*m);
-    } else if (h.air->keepalive_due(mono)) {
-      h.air->assert_liveliness(mono);
+    } else if (h.air->keepalive_due(mono) && !h.air->assert_liveliness(mono)) {
+      // Refused (Fast DDS after a freeze, tests/bus/test_qos_events.cpp): a sample instead.
+      m = s.take_message(true);
+      if (m) h.air->promise(*m);
     }
     if (m) h.last = *m;
     // How far an overdue decision fell behind the wall clock (pace real).

@@ -34,7 +34,14 @@ AnyWriter make_any(bus::Participant& p, const std::string& topic, const bus::Qos
                    [w](uint32_t n) {
                      for (uint32_t k = 0; k < n; ++k) w->write(samples::make_sample<T>(k));
                    },
-                   [w] { w->assert_liveliness(); }};
+                   [w] {
+                     // Refused (Fast DDS 2.9 after SIGCONT): a sample asserts it instead.
+                     if (!w->assert_liveliness()) {
+                       std::printf("assert_liveliness refused: wrote a sample\n");
+                       std::fflush(stdout);
+                       w->write(samples::make_sample<T>(0));
+                     }
+                   }};
 }
 
 // Waits for a signal of `set` up to timeout; the signal, or 0 if none came.

@@ -318,10 +318,15 @@ TEST_P(QosEvents, ManualLivelinessIsKeptByAssertionsWithoutSamples) {
         << "the writer did not come back with its assertions";
   } else {
     // A Cyclone 0.10 reader takes a writer it declared not alive back only with a sample:
-    // why a station silent for two thirds of a lease writes one (station_air.cpp).
-    EXPECT_FALSE(r.wait_for_liveliness(back, in(2s)))
-        << "a Cyclone reader took the writer back on assertions alone: the station could "
-           "assert instead of writing after a long silence";
+    // why a station silent for two thirds of a lease writes one (station_air.cpp). A Fast 2.9
+    // writer may refuse to assert after SIGCONT ("Error when restarting liveliness timer",
+    // RETCODE_ERROR) and then writes a sample (bus_peer, as the station does), so only a
+    // Cyclone writer is sure to have sent assertions alone here.
+    if (GetParam().writer == bus::Vendor::cyclonedds) {
+      EXPECT_FALSE(r.wait_for_liveliness(back, in(2s)))
+          << "a Cyclone reader took the writer back on assertions alone: the station could "
+             "assert instead of writing after a long silence";
+    }
     peer.signal(SIGUSR1);  // one sample
     ASSERT_TRUE(r.wait_for_liveliness(back, in(5s)))
         << "the writer did not come back with a sample";
@@ -331,7 +336,11 @@ TEST_P(QosEvents, ManualLivelinessIsKeptByAssertionsWithoutSamples) {
   std::printf("%s: alive again %.0f ms after SIGCONT\n", pair_name({GetParam(), 0}).c_str(),
               std::chrono::duration<double, std::milli>(bus::Clock::now() - resumed).count());
   samples += r.take().size();
-  EXPECT_EQ(samples, GetParam().reader == bus::Vendor::fastdds ? 1u : 2u);
+  const std::size_t expected = GetParam().reader == bus::Vendor::fastdds ? 1u : 2u;
+  if (GetParam().writer == bus::Vendor::cyclonedds)
+    EXPECT_EQ(samples, expected);
+  else
+    EXPECT_GE(samples, expected);  // a refused assertion became a sample
   peer.signal(SIGTERM);
   EXPECT_TRUE(peer.wait_exit(10s));
 }

@@ -227,12 +227,7 @@ class CycloneWriter final : public detail::WriterImpl {
       throw std::runtime_error(
           fmt::format("bus/cyclonedds: write on '{}' failed: {}", topic_, rc_text(rc)));
   }
-  void assert_liveliness() override {
-    const dds_return_t rc = dds_assert_liveliness(writer_);
-    if (rc != DDS_RETCODE_OK)
-      throw std::runtime_error(
-          fmt::format("bus/cyclonedds: assert_liveliness on '{}' failed: {}", topic_, rc_text(rc)));
-  }
+  bool assert_liveliness() override { return dds_assert_liveliness(writer_) == DDS_RETCODE_OK; }
   bool wait_for_acks(std::chrono::nanoseconds timeout) override {
     return dds_wait_for_acks(writer_, timeout.count()) == DDS_RETCODE_OK;
   }

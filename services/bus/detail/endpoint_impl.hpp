@@ -45,8 +45,9 @@ class WriterImpl {
   // True when every matched reliable reader acknowledged every sample within `timeout`.
   virtual bool wait_for_acks(std::chrono::nanoseconds timeout) = 0;
   // Asserts a manual-by-topic writer's liveliness without a sample (an RTPS HEARTBEAT with
-  // the liveliness flag); throws std::runtime_error with the vendor's return code on failure.
-  virtual void assert_liveliness() = 0;
+  // the liveliness flag); false when the vendor refused (Fast DDS 2.9 can, after the process
+  // was stopped: "Error when restarting liveliness timer"): then write a sample instead.
+  virtual bool assert_liveliness() = 0;
 };
 
 class ReaderImpl {

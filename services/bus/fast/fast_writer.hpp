@@ -63,12 +63,7 @@ class FastWriter final : public detail::WriterImpl {
                                            return_code_name(rc)));
   }
 
-  void assert_liveliness() override {
-    if (auto rc = writer_->assert_liveliness(); !ok(rc))
-      throw std::runtime_error(fmt::format("{}: assert_liveliness on topic '{}' failed: {}",
-                                           participant_->where(), topic_name_,
-                                           return_code_name(rc)));
-  }
+  bool assert_liveliness() override { return ok(writer_->assert_liveliness()); }
 
   bool wait_for_acks(std::chrono::nanoseconds timeout) override {
     const auto ns = timeout.count();
