@@ -18,9 +18,13 @@ namespace ridanet::nav {
 inline constexpr double kRawHardIron_ut = 2.0;
 
 // Draws into `params` (hard iron, soft iron, axial interference; noise untouched) from `n` over
-// `rng`: the hard iron (raw x/y, z bias), the three scale factors, the three cross terms, the
-// axial interference.
+// `rng`: the hard iron (x/y at `hard_iron_xy_ut`, z at the ISCWSA bias), the three scale
+// factors, the three cross terms, the axial interference. `hard_iron_xy_ut`: kRawHardIron_ut
+// for a tool whose heading comes only from rotation (the Monte Carlo's), the ISCWSA bias for
+// one calibrated before its static coarse alignment (the capsule service's: the navigator's
+// alignment budget assumes it, nav/alignment_covariance.hpp).
 void draw_magnetometer_residuals(MagnetometerParams& params, const SurveySensorSigma& sigma,
-                                 std::mt19937_64& rng, std::normal_distribution<double>& n);
+                                 double hard_iron_xy_ut, std::mt19937_64& rng,
+                                 std::normal_distribution<double>& n);
 
 }  // namespace ridanet::nav

@@ -221,7 +221,8 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
         std::normal_distribution<double> mag_n;  // own distribution: keeps the heading draws paired
         // The capsule's magnetometer: raw hard iron and the ISCWSA residuals
         // (nav/magnetometer_residuals.hpp).
-        draw_magnetometer_residuals(mag.params, SurveySensorSigma{}, mag_rng, mag_n);
+        draw_magnetometer_residuals(mag.params, SurveySensorSigma{}, kRawHardIron_ut, mag_rng,
+                                    mag_n);
         // The thesis gives no Memsense magnetometer noise: the ADIS16488A's stands in.
         if (!(mag.params.noise_ut > 0.0)) {
           const ImuPreset adis = adis16488a_preset();

@@ -167,7 +167,8 @@ bha::CapsuleEngineConfig engine_config(const Options& o, const relay::PacketForm
   if (o.magnetometer_residuals == "iscwsa") {
     std::mt19937_64 rng(nav::derive_seed(o.seed, 0x3A6));
     std::normal_distribution<double> n;
-    nav::draw_magnetometer_residuals(mag.params, nav::SurveySensorSigma{}, rng, n);
+    const nav::SurveySensorSigma iscwsa;
+    nav::draw_magnetometer_residuals(mag.params, iscwsa, iscwsa.bias_ut, rng, n);
   }
   s.magnetometer = mag;
   return c;

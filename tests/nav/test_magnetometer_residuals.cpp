@@ -31,7 +31,7 @@ TEST(MagnetometerResiduals, DrawsTheIscwsaSigmasOfACalibratedTool) {
   for (int k = 0; k < kDraws; ++k) {
     MagnetometerParams p;
     p.noise_ut = 0.5;
-    draw_magnetometer_residuals(p, SurveySensorSigma{}, rng, n);
+    draw_magnetometer_residuals(p, SurveySensorSigma{}, kRawHardIron_ut, rng, n);
     EXPECT_EQ(p.noise_ut, 0.5) << "the noise is the preset's, not drawn";
     ASSERT_EQ(p.soft_iron(0, 1), p.soft_iron(1, 0));
     ASSERT_EQ(p.soft_iron(1, 2), p.soft_iron(2, 1));

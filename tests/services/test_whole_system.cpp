@@ -155,6 +155,11 @@ TEST_P(WholeSystem, DeliversTheCapsulesSamplesAndNavigatesLikeTheOfflineReplay) 
   EXPECT_EQ(j.at("motor").at("accepted").get<uint64_t>(), 1u) << j.at("motor").dump(2);
   EXPECT_EQ(j.at("motor").at("rejected_auth").get<uint64_t>(), 0u);
   ASSERT_FALSE(nav.at("final_azimuth_error_deg").is_null()) << nav.dump(2);
+  // Its sigma is honest against the simulated truth (the capsule draws a calibrated
+  // magnetometer's residuals; with 2 uT of uncalibrated hard iron the error was 5.8 sigma).
+  EXPECT_LE(std::abs(nav.at("final_azimuth_error_deg").get<double>()),
+            3.0 * nav.at("final_azimuth_sigma_deg").get<double>())
+      << nav.dump(2);
   // Offline: the same samples through `ridanet nav` give the same azimuth.
   const auto offline = run_ridanet("nav " + (run / "navigator-input.csv").string() +
                                    " --format increments --json --alignment-s 5 "
