@@ -251,8 +251,9 @@ std::pair<Promise, Promise> ConservativeStation::derive(const NeighbourView& v, 
         std::min(e.station < k ? in.uplink_in_ns : in.downlink_in_ns, d);
   }
   const Promise cap{m.horizon_ns, m.horizon_ns, m.horizon_ns};
-  Promise p = min_of(promise_of(m.shape, in), cap);
-  Promise o = min_of(others_of(m.shape, in), cap);
+  const Promise bare = promise_of(m.shape, in);
+  Promise p = min_of(bare, cap);
+  Promise o = min_of(others_of(m.shape, in, bare), cap);
   for (const RecentFrame& f : recent_)
     if (f.end_ns > m.decided_ns && f.station != k) {
       p = min_of(p, reaction_to(m.shape, f.end_ns, f.head));
@@ -348,7 +349,7 @@ void ConservativeStation::refresh() {
     if (!node.second) {
       const PromiseInputs in = self_inputs();
       Promise self = finished_ ? never : promise_of(shape, in);
-      Promise others = finished_ ? never : others_of(shape, in);
+      Promise others = finished_ ? never : others_of(shape, in, self);
       if (published_) {
         self = at_least(self, published_->promise);
         others = at_least(others, published_->promise);

@@ -60,8 +60,8 @@ Promise reaction_to(const PromiseShape& s, TimeNs end_ns, std::span<const std::u
   return {std::min(data, end_ns + kReactionLookahead_ns), data, data};
 }
 
-Promise others_of(const PromiseShape& s, const PromiseInputs& in) {
-  Promise p = promise_of(s, in);
+Promise others_of(const PromiseShape& s, const PromiseInputs& in, const Promise& promise) {
+  Promise p = promise;
   if (s.digimesh) return p;
   const TimeNs end_up = saturating_add(in.uplink_in_ns, s.min_data_ns);
   const TimeNs end_down = saturating_add(in.downlink_in_ns, s.min_data_ns);

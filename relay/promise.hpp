@@ -101,7 +101,9 @@ inline constexpr TimeNs kJoinHorizon_ns = 200'000'000;
 // The same two bounds for its data frames to a station other than its next hop (uplink and
 // downlink components; `any` as promise_of's): what its own state fixes stays, what its inputs
 // and reactions bring comes a reroute later. Equal to promise_of where the hop is -1.
-[[nodiscard]] Promise others_of(const PromiseShape& shape, const PromiseInputs& in);
+// `promise`: promise_of(shape, in), which the caller has already.
+[[nodiscard]] Promise others_of(const PromiseShape& shape, const PromiseInputs& in,
+                                const Promise& promise);
 [[nodiscard]] Promise others_reaction_to(const PromiseShape& shape, TimeNs frame_end_ns,
                                          std::span<const std::uint8_t> psdu);
 

@@ -41,6 +41,12 @@ bool RouteTable::is_up(Direction d, int index) const {
   return false;
 }
 
+bool RouteTable::all_up(Direction d) const {
+  for (const Hop& h : side(d).hops)
+    if (!h.up) return false;
+  return true;
+}
+
 std::optional<RouteChange> RouteTable::update(Direction d, TimeNs now_ns) {
   Side& s = side(d);
   int next = -1;

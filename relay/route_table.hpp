@@ -47,6 +47,8 @@ class RouteTable {
   [[nodiscard]] std::optional<TimeNs> next_probe_ns(Direction d) const;
   [[nodiscard]] std::vector<int> candidates(Direction d) const;
   [[nodiscard]] bool is_up(Direction d, int index) const;
+  // Every candidate in `d` is up (then no probe is due: frames go to current() alone).
+  [[nodiscard]] bool all_up(Direction d) const;
 
  private:
   struct Hop {

@@ -1400,10 +1400,7 @@ PromiseShape Station::promise_shape(TimeNs submit_uplink_ns, TimeNs submit_downl
     // wait, then a CCA and the turnaround before the next), relay/route_table.hpp.
     auto hop_of = [&](Direction d) {
       const int current = routes_.current(d);
-      if (current < 0) return -1;
-      for (int c : routes_.candidates(d))
-        if (!routes_.is_up(d, c)) return -1;
-      return current;
+      return current >= 0 && routes_.all_up(d) ? current : -1;
     };
     s.uplink_hop = hop_of(Direction::uplink);
     s.downlink_hop = hop_of(Direction::downlink);
