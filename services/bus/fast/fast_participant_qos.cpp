@@ -21,6 +21,14 @@ using eprosima::fastrtps::rtps::Locator_t;
 // not expire a live participant (Fast's own default: 20 s lease, 3 s period, about 1/7).
 constexpr double kAnnouncementsPerLease = 4.0;
 
+// SO_RCVBUF of every socket. Left at 0 Fast takes the kernel's default (net.core.rmem_default,
+// 212 992 octets on Debian 12), and a participant's burst at start-up or a receive thread
+// that is not scheduled for a few milliseconds overflows it: the main job lost 134 datagrams
+// in its first second, a 100-station string thousands a second, each one a reliable
+// sample held up until the next heartbeat. Cyclone DDS 0.10 asks for 1 MiB by default
+// (Internal/SocketReceiveBufferSize); the kernel caps the request at net.core.rmem_max.
+constexpr uint32_t kSocketReceiveBufferBytes = 1U << 20;
+
 // Port 0: Fast derives the port from the RTPS port mapping in wire_protocol().port.
 Locator_t udpv4(const std::string& address, int32_t port = 0) {
   Locator_t l;
@@ -61,6 +69,7 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(int32_t domain_id,
   udp->interfaceWhiteList = {profile.interface_address};
   // Only initial peers with port 0 expand to a range of indices; every peer below has its port.
   udp->maxInitialPeersRange = 1;
+  udp->receiveBufferSize = kSocketReceiveBufferBytes;
   q.transport().use_builtin_transports = false;
   q.transport().user_transports.clear();
   q.transport().user_transports.push_back(udp);
