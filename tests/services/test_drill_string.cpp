@@ -14,10 +14,13 @@
 #include "tests/support/child_process.hpp"
 #include "tests/support/cli_run.hpp"
 #include "tests/support/fresh_dir.hpp"
+#include "tests/support/station_watch.hpp"
 
 using namespace ridanet;
 using namespace std::chrono_literals;
 using test_support::ChildProcess;
+using test_support::next_hop_is;
+using test_support::StationWatch;
 namespace fs = std::filesystem;
 
 namespace {
@@ -194,35 +197,6 @@ TEST(DrillString, MeasuredPerAgreesWithTheLinkBudgetWithinThreeSigma) {
       hop["snr_db"].get<double>(), measured, n, predicted, per_data, per_ack, 3 * sigma);
   EXPECT_GT(n, 500.0);
   EXPECT_NEAR(measured, predicted, 3.0 * sigma);
-}
-
-// Latest StationStats per station, as a test observer on the bus.
-class StationWatch {
- public:
-  explicit StationWatch(bus::Participant& p)
-      : reader_(p.reader<StationStats>(topics::kStationStats, topics::stats_qos())) {
-    reader_.on_data([this](const StationStats& s, const bus::SampleInfo&) {
-      std::lock_guard lk(mu_);
-      latest_[s.station_id] = s;
-      cv_.notify_all();
-    });
-  }
-  bool wait(const std::function<bool(const std::map<uint32_t, StationStats>&)>& pred,
-            std::chrono::milliseconds timeout) {
-    std::unique_lock lk(mu_);
-    return cv_.wait_for(lk, timeout, [&] { return pred(latest_); });
-  }
-
- private:
-  std::mutex mu_;
-  std::condition_variable cv_;
-  std::map<uint32_t, StationStats> latest_;
-  bus::Reader<StationStats> reader_;
-};
-
-bool next_hop_is(const std::map<uint32_t, StationStats>& m, uint32_t station, uint32_t hop) {
-  auto it = m.find(station);
-  return it != m.end() && it->second.next_hop == hop && it->second.frames_tx > 0;
 }
 
 class KillMiddle : public ::testing::TestWithParam<std::string> {};

@@ -25,10 +25,12 @@
 #include "tests/support/child_process.hpp"
 #include "tests/support/cli_run.hpp"
 #include "tests/support/fresh_dir.hpp"
+#include "tests/support/station_watch.hpp"
 
 using namespace ridanet;
 using namespace std::chrono_literals;
 using test_support::ChildProcess;
+using test_support::next_hop_is;
 using test_support::run_ridanet;
 using test_support::slurp_file;
 namespace fs = std::filesystem;
@@ -116,11 +118,6 @@ class Watch {
   bus::Reader<StationStats> stats_;
   bus::Reader<DeliveredImu> imu_;
 };
-
-bool next_hop_is(const std::map<uint32_t, StationStats>& m, uint32_t station, uint32_t hop) {
-  const auto it = m.find(station);
-  return it != m.end() && it->second.next_hop == hop && it->second.frames_tx > 0;
-}
 
 // Nothing the capsule logged is unaccounted for at the surface, nothing came twice, every
 // delivered sample is the logged one; no promise of any station was broken.
