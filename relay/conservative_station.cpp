@@ -89,9 +89,12 @@ ConservativeStation::ConservativeStation(StationConfig config, TimeNs start_ns, 
 }
 
 // While a neighbour is gone this station decides, and promises, as if it were silent: what it
-// decided, and what it promised not to answer before (an ACK, a forward), rest on that.
+// decided, and what it promised not to answer before (an ACK, a forward), rest on that. So do
+// the promises its neighbours derived for it, up to every liveliness horizon it published: a
+// frame of the returned neighbour heard before that would be answered where they derived it
+// would not (FlappingLivelinessBreaksNoPromise, tests/relay/test_conservative_station.cpp).
 TimeNs ConservativeStation::void_horizon() const {
-  return published_ ? std::max(decided_ns_, published_->promise.any_ns - 1) : decided_ns_;
+  return published_ ? std::max(decided_ns_, liveliness_floor_ns() - 1) : decided_ns_;
 }
 
 // Back after a void: what was decided and promised meanwhile assumed it silent, and stays so.
@@ -118,6 +121,10 @@ void ConservativeStation::on_frame(const AirFrame& frame) {
     const TimeNs silent = v.voided ? void_horizon() : v.silent_through_ns;
     if (frame.start_ns <= silent) {
       ++c_.frames_in_void;
+      // Not heard here, but a neighbour that did not count the sender gone hears it and may
+      // answer it (an ACK, a forward): what it may do still follows from the frame.
+      record(frame);
+      touch();
       return;
     }
   }

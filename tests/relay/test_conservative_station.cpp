@@ -91,6 +91,15 @@ struct Restart {
 };
 constexpr TimeNs kJoinDeliveryMargin_ns = 50'000'000;  // station_host.cpp's, at time scale 1
 
+// Liveliness that flaps (a starved process whose samples stop for a lease, then come again): now
+// and then a station counts a live neighbour gone, and takes it back with that neighbour's next
+// message, as the DDS host does. Outcomes then differ from the virtual air (decisions go ahead
+// without the neighbour), but no promise may break and no frame may come late.
+struct Flaps {
+  std::uint64_t seed = 0;
+  unsigned one_in = 0;  // a loss on about one round in this many
+};
+
 // Runs the string with every station its own ConservativeStation; `pace_step_ns` > 0 paces
 // them like a wall clock (pace real), 0 lets them run as fast as promises allow (pace max).
 // `saturate_packets`: instead of the stream's schedule, the BHA's engine takes that many
@@ -98,7 +107,7 @@ constexpr TimeNs kJoinDeliveryMargin_ns = 50'000'000;  // station_host.cpp's, at
 Outcome run_conservative(const std::vector<StationConfig>& cfgs, const SyntheticStreamParams& sp,
                          TimeNs duration_ns, std::uint64_t shuffle_seed, TimeNs pace_step_ns,
                          std::optional<std::uint64_t> saturate_packets = std::nullopt,
-                         const Restart* restart = nullptr) {
+                         const Restart* restart = nullptr, const Flaps* flaps = nullptr) {
   const std::size_t n = cfgs.size();
   StreamAccounting acc(
       sp.stream_id, saturate_packets ? duration_ns : 5'000'000'000,
@@ -132,6 +141,8 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
   std::vector<bool> told_back(n, false);   // neighbour j has heard the restarted station
   std::vector<bool> heard_back(n, false);  // the restarted station has heard neighbour j
   std::unique_ptr<ConservativeStation> retired;
+  std::vector<std::vector<bool>> lost(n, std::vector<bool>(n, false));  // lost[to][from]
+  std::mt19937_64 flap_rng(flaps ? flaps->seed : 0);
   auto dead = [&](std::size_t i) { return restart && i == restart->victim && phase == 1; };
   auto send = [&](std::size_t i, bool force) {
     auto& s = *st[i];
@@ -170,6 +181,10 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
           }
         },
         msg);
+    if (flaps && lost[to][from] && !std::holds_alternative<AirFrame>(msg)) {
+      lost[to][from] = false;
+      st[to]->set_present(static_cast<int>(from), true, pace);
+    }
     // Its liveliness comes back with its first message (the host's DDS event).
     if (restart && phase == 3 && from == restart->victim && !told_back[to]) {
       told_back[to] = true;
@@ -212,6 +227,15 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
   };
   for (std::uint64_t round = 0; round < 50'000'000; ++round) {
     follow_restart();
+    if (flaps && flap_rng() % flaps->one_in == 0) {
+      const std::size_t to = flap_rng() % n;
+      const auto& nbs = cfgs[to].neighbours;
+      const auto from = static_cast<std::size_t>(nbs[flap_rng() % nbs.size()].index);
+      if (!lost[to][from]) {
+        lost[to][from] = true;
+        st[to]->set_present(static_cast<int>(from), false, pace);
+      }
+    }
     bool all_done = true;
     for (auto& s : st) all_done = all_done && s->finished();
     if (all_done) break;
@@ -419,6 +443,30 @@ void restart_keeps_promises(const std::vector<StationConfig>& cfgs,
       // The restarted station 2 carried traffic again: it forwarded what station 1 sent it.
       EXPECT_GT(c.stations[2].forwarded, 5u) << "discovered " << discovered << " seed " << seed;
       EXPECT_GE(c.stream.delivered, 10u);
+    }
+  }
+}
+
+// Flapping liveliness (Flaps above) on the main job's string and a 30 m string where stations
+// do not all hear each other, paced and at pace max: promises hold and nothing comes late.
+TEST(ConservativeStation, FlappingLivelinessBreaksNoPromise) {
+  Scenario spaced = default_scenario();
+  spaced.stations = 8;
+  spaced.spacing_m = 30.0;
+  for (const Scenario& sc : {pipe_string(5), spaced}) {
+    const auto cfgs = derive_station_configs(sc);
+    const auto sp = synthetic_stream_for(sc);
+    for (std::uint64_t seed : {41u, 42u, 43u, 44u, 45u, 46u, 47u, 48u}) {
+      for (TimeNs pace_step : {TimeNs{0}, TimeNs{1'000'000}}) {
+        const Flaps f{seed, 200};
+        const auto c =
+            run_conservative(cfgs, sp, 3'000'000'000, seed, pace_step, std::nullopt, nullptr, &f);
+        EXPECT_EQ(c.violations, 0u)
+            << sc.stations << " stations, seed " << seed << ", pace step " << pace_step;
+        for (std::size_t i = 0; i < c.stations.size(); ++i)
+          EXPECT_EQ(c.stations[i].rx_late, 0u) << "station " << i << " seed " << seed;
+        EXPECT_GE(c.stream.sent, 5u);
+      }
     }
   }
 }
