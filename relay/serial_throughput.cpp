@@ -4,16 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "relay/median.hpp"
 #include "relay/synthetic_source.hpp"
 
 namespace ridanet::relay {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 ThroughputRun measure_serial_throughput_once(const Scenario& s, const ThroughputOptions& o,
                                              std::uint64_t seed) {

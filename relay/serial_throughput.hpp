@@ -67,6 +67,4 @@ struct SustainedRate {
 // rate; a trial passes when every packet sent is delivered.
 SustainedRate find_sustained_rate(const Scenario& s, const SustainedRateOptions& options);
 
-double median(std::vector<double> v);
-
 }  // namespace ridanet::relay

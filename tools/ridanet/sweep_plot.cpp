@@ -1,5 +1,6 @@
 #include "tools/ridanet/sweep_plot.hpp"
 #include "nav/xml_text.hpp"
+#include "relay/median.hpp"
 #include "relay/serial_throughput.hpp"
 
 #include <fmt/format.h>

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "relay/median.hpp"
 #include "relay/scenario_writer.hpp"
 #include "relay/station_config.hpp"
 #include "relay/synthetic_source.hpp"

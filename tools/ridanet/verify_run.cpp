@@ -7,6 +7,7 @@
 #include <map>
 
 #include "bha/sample_log.hpp"
+#include "relay/median.hpp"
 #include "relay/serial_throughput.hpp"
 
 namespace ridanet::cli {
