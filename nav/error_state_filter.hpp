@@ -3,9 +3,10 @@
 // Process model (psi/phi-angle INS error equations, Titterton & Weston 2nd ed. eq. 12.6-12.9,
 // velocity-attitude part as in the thesis' eq. 3.6; position and gravity-gradient terms
 // dropped, as the thesis does, because the tool does not move during a connection stop):
-//   dv'   = -[f^n x] eps + C_nb db_a - [(2 w_ie + w_en) x] dv + w_a
-//   eps'  = -[w_in x] eps + C_nb (db_g + e_z w_z ds_z)          + w_g
+//   dv'   = -[f^n x] eps + C_nb (db_a + dd_a) - [(2 w_ie + w_en) x] dv + w_a
+//   eps'  = -[w_in x] eps + C_nb (db_g + dd_g + e_z w_z ds_z)          + w_g
 //   db'   = -db / tau + w_b + w_rw (first-order Gauss-Markov, tau <= 0: none; plus random walk)
+//   dd'   = -dd / tau_d + w_d   (drift states; discretised exactly, nav/gauss_markov.hpp)
 //   ds_z' = 0,  spin-ref' = 0
 // The mechanization runs at the IMU rate; the covariance is propagated at a lower rate (as real
 // INS do) from the window averages of C_nb, f^n and C_nb e_z w_z: Phi = I + F T + (F T)^2 / 2.
@@ -44,6 +45,15 @@ struct FilterNoise {
   // constant plus random walk, whose variance grows without bound (2 sigma^2 t / tau) while
   // the drift's stays sigma^2. Used only when gyro_bias_tau_s > 0.
   Eigen::Vector3d gyro_gauss_markov_axes = Eigen::Vector3d::Ones();
+  // First-order Gauss-Markov drift states (kGyroDrift, kAccelDrift) beside the bias states:
+  // stationary 1 sigma per axis and correlation time; sigma or tau <= 0: the unit has no such
+  // drift and the states stay at zero variance (inert). They start at the stationary sigma.
+  double gyro_drift_sigma_radps = 0.0;
+  double gyro_drift_tau_s = 0.0;
+  double accel_drift_sigma_mps2 = 0.0;
+  double accel_drift_tau_s = 0.0;
+  bool has_gyro_drift() const { return gyro_drift_sigma_radps > 0.0 && gyro_drift_tau_s > 0.0; }
+  bool has_accel_drift() const { return accel_drift_sigma_mps2 > 0.0 && accel_drift_tau_s > 0.0; }
 };
 
 // Initial 1-sigma of each state. Defaults: thesis Table 2.1 (velocity 0.2 m/s, pitch/roll 1 deg,
@@ -109,6 +119,7 @@ class ErrorStateFilter {
                       const Eigen::Matrix<double, M, kStateCount>& h,
                       const Eigen::Matrix<double, M, M>& r, double gate_nis);
 
+  const FilterNoise& noise() const { return noise_; }
   const StateVector& x() const { return x_; }
   const StateMatrix& p() const { return p_; }
   StateMatrix& mutable_p() { return p_; }

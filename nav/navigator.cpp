@@ -10,6 +10,7 @@
 #include "nav/alignment_covariance.hpp"
 #include "nav/coarse_alignment.hpp"
 #include "nav/error_state_feedback.hpp"
+#include "nav/gauss_markov.hpp"
 #include "nav/zupt_update.hpp"
 
 namespace ridanet::nav {
@@ -152,9 +153,13 @@ bool Navigator::push(const ImuMeasurement& m, std::optional<double> encoder_angl
     mech_->reset_history();
   }
   // Compensate with the current sensor-error estimates (spin-axis scale on z).
-  gyro -= gyro_bias_;
+  gyro -= gyro_bias_ + gyro_drift_;
   gyro.z() /= (1.0 + gyro_scale_z_);
-  accel -= accel_bias_;
+  accel -= accel_bias_ + accel_drift_;
+  // The drift estimates decay as the drifts do on average (e^(-dt/tau)), which is what the
+  // filter's drift states assume of the nominal (error = truth - estimate stays Gauss-Markov).
+  gyro_drift_ *= gauss_markov_transition(dt, config_.noise.gyro_drift_tau_s);
+  accel_drift_ *= gauss_markov_transition(dt, config_.noise.accel_drift_tau_s);
 
   const Eigen::Matrix3d c_nb = mech_->state().q_nb.toRotationMatrix();
   // At a stop (every mode but free inertial) the tool is at rest. Under R-IDA the rotation makes
@@ -201,8 +206,7 @@ void Navigator::finish_alignment() {
     // The magnetic heading inherits the levelling tilt times tan(dip): the alignment's own
     // error budget (the OnlineNavigator's; no re-levelling here, so its second-order term too).
     AlignmentErrorSources src;
-    src.accel_noise_mps2 =
-        window_s > 0.0 ? config_.noise.accel_vrw_mps_per_sqrt_s / std::sqrt(window_s) : 0.0;
+    src.accel_noise_mps2 = alignment_accel_noise_mps2(config_.noise, window_s);
     src.magnetometer_samples = ca.samples_used;
     if (config_.magnetometer) {
       src.magnetometer = config_.magnetometer->sensor;
@@ -286,7 +290,8 @@ void Navigator::take_survey(double t) {
 }
 
 void Navigator::feed_back() {
-  feed_back_error_state(filter_, mech_->mutable_state(), {accel_bias_, gyro_bias_, gyro_scale_z_},
+  feed_back_error_state(filter_, mech_->mutable_state(),
+                        {accel_bias_, gyro_bias_, gyro_scale_z_, accel_drift_, gyro_drift_},
                         encoder_ref_);
 }
 
@@ -309,6 +314,8 @@ NavOutput Navigator::output() const {
   o.gyro_bias_radps = gyro_bias_;
   o.accel_bias_mps2 = accel_bias_;
   o.gyro_scale_z = gyro_scale_z_;
+  o.gyro_drift_radps = gyro_drift_;
+  o.accel_drift_mps2 = accel_drift_;
   return o;
 }
 

@@ -113,6 +113,9 @@ struct NavOutput {
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   double gyro_scale_z = 0.0;
+  // The nominal Gauss-Markov drift estimates (zero for a unit without drift states).
+  Eigen::Vector3d gyro_drift_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_drift_mps2 = Eigen::Vector3d::Zero();
 };
 
 struct NavigatorCounters {
@@ -166,6 +169,8 @@ class Navigator {
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();
   double gyro_scale_z_ = 0.0;
+  Eigen::Vector3d gyro_drift_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_drift_ = Eigen::Vector3d::Zero();
   NavigatorCounters counters_;
   // The filter's linearization point at the stop (shared with OnlineNavigator).
   StopLinearization stop_lin_;

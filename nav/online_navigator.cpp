@@ -11,6 +11,7 @@
 #include "nav/coarse_alignment.hpp"
 #include "nav/earth.hpp"
 #include "nav/error_state_feedback.hpp"
+#include "nav/gauss_markov.hpp"
 #include "nav/zupt_update.hpp"
 
 namespace ridanet::nav {
@@ -216,9 +217,7 @@ void OnlineNavigator::align(std::uint64_t time_ns) {
 
 AlignmentCovariance OnlineNavigator::alignment_prior(const CoarseAlignment& ca) const {
   AlignmentErrorSources src;
-  src.accel_noise_mps2 = alignment_time_s_ > 0.0
-                             ? config_.noise.accel_vrw_mps_per_sqrt_s / std::sqrt(alignment_time_s_)
-                             : 0.0;
+  src.accel_noise_mps2 = alignment_accel_noise_mps2(config_.noise, alignment_time_s_);
   if (config_.initial_azimuth_rad) {
     src.given_azimuth_sigma_rad = config_.sigma0.azimuth_rad;
   } else if (config_.magnetometer) {
@@ -256,7 +255,8 @@ void OnlineNavigator::establish_reference(const std::optional<double>& encoder_r
 }
 
 void OnlineNavigator::feed_back() {
-  feed_back_error_state(filter_, mech_->mutable_state(), {accel_bias_, gyro_bias_, gyro_scale_z_},
+  feed_back_error_state(filter_, mech_->mutable_state(),
+                        {accel_bias_, gyro_bias_, gyro_scale_z_, accel_drift_, gyro_drift_},
                         encoder_ref_);
 }
 
@@ -487,10 +487,10 @@ OnlineStep OnlineNavigator::push(const OnlineSample& s) {
   auto corrected = [this](const OnlineSample& x, double dt) {
     const Eigen::Vector3d dtheta_m = x.gyro_radps * dt;
     const Eigen::Matrix3d mean_c = mean_rotation(dtheta_m);
-    Eigen::Vector3d dtheta =
-        rotvec_from_quat(quat_from_rotvec(-mean_c * gyro_bias_ * dt) * quat_from_rotvec(dtheta_m));
+    Eigen::Vector3d dtheta = rotvec_from_quat(
+        quat_from_rotvec(-mean_c * (gyro_bias_ + gyro_drift_) * dt) * quat_from_rotvec(dtheta_m));
     dtheta.z() /= (1.0 + gyro_scale_z_);
-    const Eigen::Vector3d dvel = x.accel_mps2 * dt - mean_c * accel_bias_ * dt;
+    const Eigen::Vector3d dvel = x.accel_mps2 * dt - mean_c * (accel_bias_ + accel_drift_) * dt;
     return std::make_pair(dtheta, dvel);
   };
   // The tool is at rest in a stop: the filter is linearized there (nav/stop_linearization.hpp).
@@ -549,6 +549,10 @@ OnlineStep OnlineNavigator::push(const OnlineSample& s) {
     propagate(dtheta, dvel, t, stopped, spinning, gap ? encoder_gap_end : encoder_prev,
               s.encoder_rad);
   }
+  // The drift estimates decay as the drifts do on average (the filter's drift-state model).
+  const double drift_dt = t + (gap && have_prev_ ? gap_s : 0.0);
+  gyro_drift_ *= gauss_markov_transition(drift_dt, config_.noise.gyro_drift_tau_s);
+  accel_drift_ *= gauss_markov_transition(drift_dt, config_.noise.accel_drift_tau_s);
   const NavState& st = mech_->state();
   stop_lin_.predict(filter_, stopped, st);
   if (gap) {

@@ -281,6 +281,8 @@ class OnlineNavigator {
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();
   double gyro_scale_z_ = 0.0;
+  Eigen::Vector3d gyro_drift_ = Eigen::Vector3d::Zero();  // nominal Gauss-Markov drifts
+  Eigen::Vector3d accel_drift_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_f_ned_ = Eigen::Vector3d::Zero();  // mean force of the last interval, n
   double md_m_;
   std::vector<OnlineSurvey> surveys_;

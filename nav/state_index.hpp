@@ -6,9 +6,16 @@
 //   gyro bias    residual gyro bias (drift), body, rad/s
 //   gyro scale   residual scale-factor error of the spin-axis (body z) gyro, ratio
 //   spin ref     error of the encoder-referenced housing attitude about the spin axis, rad
+//   accel drift  residual first-order Gauss-Markov drift of the accelerometers, body, m/s^2
+//   gyro drift   residual first-order Gauss-Markov drift of the gyros, body, rad/s
 // The first 12 are the thesis' states (section 3.1.5, eq. 3.5). Single-axis rotation about body z
 // modulates the x/y sensor errors but not the z ones, so the spin-axis scale factor and the
 // encoder reference are added; they make the encoder observe the z gyro's bias and scale.
+// The drift states (as KF-GINS' Gauss-Markov bias states) stand for a sensor's short-correlated
+// bias instability beside its turn-on bias (the Memsense's 5 s gyro and 15 s accelerometer
+// drifts, thesis App. C): a white density cannot stand for a drift whose correlation time is
+// that of the aiding (docs/nav-results.md). A unit without such drifts leaves them at zero
+// variance, where they are inert.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,7 +29,9 @@ enum StateIndex : int {
   kGyroBias = 9,
   kGyroScaleZ = 12,
   kSpinReference = 13,
-  kStateCount = 14,
+  kAccelDrift = 14,
+  kGyroDrift = 17,
+  kStateCount = 20,
 };
 
 using StateVector = Eigen::Matrix<double, kStateCount, 1>;

@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 
+#include "nav/gauss_markov.hpp"
+
 namespace ridanet::nav {
 
 namespace {
@@ -49,8 +51,16 @@ void level_tilt_covariance(ErrorStateFilter& filter, const Eigen::Matrix3d& c_nb
   StateMatrix& p = filter.mutable_p();
   const Eigen::Matrix3d p_b = p.block<3, 3>(kAccelBias, kAccelBias);
   const double noise = window_s > 0.0 ? accel_vrw / std::sqrt(window_s) / g : 0.0;
-  p.block<2, 2>(kAttitude, kAttitude) =
-      j * p_b * j.transpose() + Eigen::Matrix2d::Identity() * (noise * noise);
+  // An accelerometer drift state: the window's mean drift levels in as well, and is correlated
+  // with the drift at the window's end (nav/gauss_markov.hpp).
+  const FilterNoise& fn = filter.noise();
+  const double s_d = fn.has_accel_drift() ? fn.accel_drift_sigma_mps2 : 0.0;
+  const double tau_d = fn.has_accel_drift() ? fn.accel_drift_tau_s : 0.0;
+  const double mean_var = gauss_markov_window_mean_variance(s_d, tau_d, window_s);
+  const double end_cov = gauss_markov_window_mean_end_covariance(s_d, tau_d, window_s);
+  p.block<2, 2>(kAttitude, kAttitude) = j * p_b * j.transpose() +
+                                        Eigen::Matrix2d::Identity() * (noise * noise) +
+                                        j * j.transpose() * mean_var;
   p.block<2, 3>(kAttitude, kAccelBias) = j * p_b;
   p.block<3, 2>(kAccelBias, kAttitude) = (j * p_b).transpose();
   // Tilt is independent of the other states' priors (velocity, azimuth, gyro).
@@ -59,6 +69,18 @@ void level_tilt_covariance(ErrorStateFilter& filter, const Eigen::Matrix3d& c_nb
     p(kAttitude, k) = p(k, kAttitude) = 0.0;
     p(kAttitude + 1, k) = p(k, kAttitude + 1) = 0.0;
   }
+  p.block<2, 3>(kAttitude, kAccelDrift) = j * end_cov;
+  p.block<3, 2>(kAccelDrift, kAttitude) = (j * end_cov).transpose();
+}
+
+double alignment_accel_noise_mps2(const FilterNoise& n, double window_s) {
+  if (!(window_s > 0.0)) return 0.0;
+  const double white = n.accel_vrw_mps_per_sqrt_s * n.accel_vrw_mps_per_sqrt_s / window_s;
+  const double drift = n.has_accel_drift()
+                           ? gauss_markov_window_mean_variance(n.accel_drift_sigma_mps2,
+                                                               n.accel_drift_tau_s, window_s)
+                           : 0.0;
+  return std::sqrt(white + drift);
 }
 
 }  // namespace ridanet::nav

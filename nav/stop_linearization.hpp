@@ -70,7 +70,14 @@ class StopLinearization {
 // tilt beside a 30 mg bias is not what levelling leaves: 30 mg levels to 1.7 deg): sets the tilt
 // block of P to J P_ba J^T + levelling noise and its cross-covariance with the bias to J P_ba,
 // and clears the tilt's correlation with every other state. window_s: the levelling window.
+// With an accelerometer drift state the window's mean drift levels in too (its variance in the
+// tilt, its covariance with the drift at the window's end in the tilt-drift block).
 void level_tilt_covariance(ErrorStateFilter& filter, const Eigen::Matrix3d& c_nb,
                            double gravity_mps2, double accel_vrw_mps_per_sqrt_s, double window_s);
+
+// 1 sigma per axis of the alignment window's mean specific-force error besides the bias: the
+// white noise averaged over the window and, with an accelerometer drift state, the drift's
+// window mean (nav/gauss_markov.hpp).
+double alignment_accel_noise_mps2(const FilterNoise& noise, double window_s);
 
 }  // namespace ridanet::nav

@@ -136,3 +136,116 @@ TEST(ErrorStateFilter, GateRefusesAnOutlierWithoutTouchingTheState) {
   EXPECT_EQ(f.x().norm(), 0.0);
   EXPECT_EQ((f.p() - before).norm(), 0.0);
 }
+
+// ---- Gauss-Markov drift states and the structure-aware products ------------------------------
+
+namespace {
+FilterNoise memsense_like_drifts() {
+  FilterNoise n;
+  n.gyro_drift_sigma_radps = 30.0 * 3.14159265358979323846 / 180.0 / 3600.0 / 0.61736;
+  n.gyro_drift_tau_s = 5.0;  // thesis App. C
+  n.accel_drift_sigma_mps2 = 2.03e-3;
+  n.accel_drift_tau_s = 15.0;
+  return n;
+}
+}  // namespace
+
+TEST(ErrorStateFilter, DriftStatesFollowTheExactGaussMarkovDiscretisation) {
+  const FilterNoise n = memsense_like_drifts();
+  ErrorStateFilter f(InitialSigma{}, n);
+  const double sg2 = n.gyro_drift_sigma_radps * n.gyro_drift_sigma_radps;
+  const double sa2 = n.accel_drift_sigma_mps2 * n.accel_drift_sigma_mps2;
+  EXPECT_DOUBLE_EQ(f.p()(kGyroDrift, kGyroDrift), sg2);  // starts stationary
+  EXPECT_DOUBLE_EQ(f.p()(kAccelDrift + 2, kAccelDrift + 2), sa2);
+  // A measurement of the gyro x drift (makes x non-zero), then one window of T = 0.1 s: the
+  // estimate decays by e^(-T/tau) and a zero variance grows to sigma^2 (1 - e^(-2T/tau)).
+  ASSERT_TRUE(f.update<1>(scalar(1e-4), unit_row(kGyroDrift), scalar(sg2), 0.0).accepted);
+  const double x0 = f.x()(kGyroDrift);
+  f.mutable_p()(kAccelDrift + 1, kAccelDrift + 1) = 0.0;
+  const double t = 0.1;
+  f.accumulate(Eigen::Matrix3d::Zero(), Eigen::Vector3d::Zero(), 0.0, t);
+  f.predict(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(f.x()(kGyroDrift) / x0, std::exp(-t / n.gyro_drift_tau_s), 1e-14);
+  EXPECT_NEAR(f.p()(kAccelDrift + 1, kAccelDrift + 1) /
+                  (sa2 * (1.0 - std::exp(-2.0 * t / n.accel_drift_tau_s))),
+              1.0, 1e-12);
+  // Stationary stays stationary, exactly (the bias state's series GM drifts by O((T/tau)^2)).
+  for (int k = 0; k < 1000; ++k) {
+    f.accumulate(Eigen::Matrix3d::Zero(), Eigen::Vector3d::Zero(), 0.0, t);
+    f.predict(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  }
+  EXPECT_NEAR(f.p()(kGyroDrift + 2, kGyroDrift + 2) / sg2, 1.0, 1e-12);
+}
+
+TEST(ErrorStateFilter, GyroDriftIntegratesIntoTheAttitudeAsTheContinuousProcessDoes) {
+  // eps' = C d_g with C = I and no other noise: Var eps(T) - Var eps(0) is the double integral of
+  // sigma^2 e^(-|t-s|/tau), 2 sigma^2 tau [T - tau (1 - e^(-T/tau))] (docs/nav-results.md,
+  // nav-trust section 5): 0.37 of the folded 2 sigma^2 tau T at T = tau, 0.9 at T = 10 tau.
+  const FilterNoise n = memsense_like_drifts();
+  for (const double t_end : {5.0, 50.0}) {
+    ErrorStateFilter f(InitialSigma{}, n);
+    f.mutable_p().block<3, 3>(kGyroBias, kGyroBias).setZero();  // the drift alone
+    const double p0 = f.p()(kAttitude + 2, kAttitude + 2);
+    const double t = 0.1;
+    for (int k = 0; k < static_cast<int>(std::lround(t_end / t)); ++k) {
+      f.accumulate(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 0.0, t);
+      f.predict(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+    }
+    const double s2 = n.gyro_drift_sigma_radps * n.gyro_drift_sigma_radps;
+    const double tau = n.gyro_drift_tau_s;
+    const double expected = 2.0 * s2 * tau * (t_end - tau * (1.0 - std::exp(-t_end / tau)));
+    // The second-order transition and trapezoidal Q are O((T/tau)^2) = 4e-4 per epoch.
+    EXPECT_NEAR((f.p()(kAttitude + 2, kAttitude + 2) - p0) / expected, 1.0, 5e-3) << t_end;
+  }
+}
+
+namespace {
+StateMatrix random_covariance(std::mt19937_64& rng) {
+  std::normal_distribution<double> n01;
+  StateMatrix a;
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = n01(rng);
+  return a * a.transpose() + StateMatrix::Identity();
+}
+}  // namespace
+
+TEST(ErrorStateFilter, StructuredPredictionEqualsTheDenseProduct) {
+  // A second implementation: the dense Phi P Phi^T + Q, for a Phi whose sensor rows are
+  // diagonal (the filter's own, block-sparse) and for a general one (the fallback).
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01;
+  for (const bool diagonal_sensor_rows : {true, false}) {
+    ErrorStateFilter f(InitialSigma{}, FilterNoise{});
+    const StateMatrix p = random_covariance(rng);
+    f.mutable_p() = p;
+    StateMatrix phi = StateMatrix::Identity();
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < kStateCount; ++j) phi(i, j) += 0.3 * n01(rng);
+    }
+    for (int i = 6; i < kStateCount; ++i) phi(i, i) = 0.5 + 0.1 * n01(rng);
+    if (!diagonal_sensor_rows) phi(kGyroDrift, kAttitude) = 0.2;
+    const StateMatrix q = random_covariance(rng) * 1e-3;
+    f.predict_with(phi, q);
+    const StateMatrix expected = phi * p * phi.transpose() + q;
+    EXPECT_LT((f.p() - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff())
+        << diagonal_sensor_rows;
+  }
+}
+
+TEST(ErrorStateFilter, UpdateEqualsTheFactoredJosephForm) {
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> n01;
+  ErrorStateFilter f(InitialSigma{}, FilterNoise{});
+  const StateMatrix p = random_covariance(rng);
+  f.mutable_p() = p;
+  Eigen::Matrix<double, 3, kStateCount> h;
+  for (int i = 0; i < h.size(); ++i) h.data()[i] = n01(rng);
+  const Eigen::Matrix3d r = Eigen::Matrix3d::Identity() * 0.5;
+  const Eigen::Vector3d y(n01(rng), n01(rng), n01(rng));
+  ASSERT_TRUE(f.update<3>(y, h, r, 0.0).accepted);
+  const Eigen::Matrix3d s = h * p * h.transpose() + r;
+  const Eigen::Matrix<double, kStateCount, 3> k = p * h.transpose() * s.inverse();
+  const StateMatrix ikh = StateMatrix::Identity() - k * h;
+  const StateMatrix expected = ikh * p * ikh.transpose() + k * r * k.transpose();
+  EXPECT_LT((f.p() - expected).cwiseAbs().maxCoeff(), 1e-11 * expected.cwiseAbs().maxCoeff());
+  EXPECT_LT((f.x() - k * y).cwiseAbs().maxCoeff(), 1e-12 * (k * y).cwiseAbs().maxCoeff());
+}
