@@ -46,12 +46,22 @@ void summarise(MethodSummary& s) {
 FilterNoise filter_noise_for(const ImuErrorParams& e, double dt, bool spins) {
   FilterNoise n;
   auto white = [dt](const TriadErrorParams& t) {
-    double d2 = t.white_noise_density * t.white_noise_density + t.lsb * t.lsb / 12.0 * dt;
-    if (t.gauss_markov_sigma > 0.0 && t.gauss_markov_correlation_time_s < kFoldCorrelationTime_s) {
-      d2 += 2.0 * t.gauss_markov_sigma * t.gauss_markov_sigma * t.gauss_markov_correlation_time_s;
-    }
-    return std::sqrt(d2);
+    return std::sqrt(t.white_noise_density * t.white_noise_density + t.lsb * t.lsb / 12.0 * dt);
   };
+  // A drift as short as the aiding's time scales (0.1-10 s) is neither white nor a bias: it
+  // gets its own Gauss-Markov states, with the unit's sigma and tau.
+  auto short_drift = [](const TriadErrorParams& t) {
+    return t.gauss_markov_sigma > 0.0 && t.gauss_markov_correlation_time_s > 0.0 &&
+           t.gauss_markov_correlation_time_s < kFoldCorrelationTime_s;
+  };
+  if (short_drift(e.gyro)) {
+    n.gyro_drift_sigma_radps = e.gyro.gauss_markov_sigma;
+    n.gyro_drift_tau_s = e.gyro.gauss_markov_correlation_time_s;
+  }
+  if (short_drift(e.accel)) {
+    n.accel_drift_sigma_mps2 = e.accel.gauss_markov_sigma;
+    n.accel_drift_tau_s = e.accel.gauss_markov_correlation_time_s;
+  }
   auto walk = [](const TriadErrorParams& t) {
     if (t.gauss_markov_sigma > 0.0 && t.gauss_markov_correlation_time_s >= kFoldCorrelationTime_s) {
       return t.gauss_markov_sigma * std::sqrt(2.0 / t.gauss_markov_correlation_time_s);
@@ -105,6 +115,14 @@ InitialSigma initial_sigma_for(const ImuErrorParams& e, double azimuth_sigma_rad
   s.gyro_scale_z =
       own(std::hypot(e.gyro.scale_factor_sigma, std::abs(e.gyro.scale_factor.z())), s.gyro_scale_z);
   return s;
+}
+
+double effective_arw_rad_per_sqrt_s(const FilterNoise& n) {
+  // Over a stop much longer than tau the drift's integral is a random walk of density^2
+  // 2 sigma^2 tau (docs/nav-results.md, nav-trust section 5).
+  const double d = n.has_gyro_drift() ? n.gyro_drift_sigma_radps : 0.0;
+  const double tau = n.has_gyro_drift() ? n.gyro_drift_tau_s : 0.0;
+  return std::sqrt(n.gyro_arw_rad_per_sqrt_s * n.gyro_arw_rad_per_sqrt_s + 2.0 * d * d * tau);
 }
 
 double gyrocompass_azimuth_bound_rad(double arw, double lat, double stop_s) {
@@ -180,9 +198,9 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
   base.first_estimate_attitude = mc.first_estimate_attitude;
   base.zupt_sigma_mps = mc.zupt_sigma_mps;
 
-  out.gyro_arw_rad_per_sqrt_s = base.noise.gyro_arw_rad_per_sqrt_s;
+  out.gyro_arw_rad_per_sqrt_s = effective_arw_rad_per_sqrt_s(base.noise);
   const double bound =
-      gyrocompass_azimuth_bound_rad(base.noise.gyro_arw_rad_per_sqrt_s, base.lat_rad, mc.rotate_s);
+      gyrocompass_azimuth_bound_rad(out.gyro_arw_rad_per_sqrt_s, base.lat_rad, mc.rotate_s);
   out.azimuth_bound_deg = bound * kRadToDeg;
   out.azimuth_bound_with_prior_deg =
       combine_with_prior_rad(bound, base.sigma0.azimuth_rad) * kRadToDeg;
@@ -291,6 +309,10 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
         gyro_eff.z() -= scale_z * truth.gyro_radps.z();  // carried by the scale-factor state
         r.e.segment<3>(kGyroBias) = gyro_eff - r.o.gyro_bias_radps;
         r.e(kGyroScaleZ) = scale_z - r.o.gyro_scale_z;
+        // The drift states against the simulator's own drift (used where the filter has them:
+        // the short drifts, which effective_bias leaves out).
+        r.e.segment<3>(kAccelDrift) = em.accel_drift() - r.o.accel_drift_mps2;
+        r.e.segment<3>(kGyroDrift) = em.gyro_drift() - r.o.gyro_drift_radps;
         if (nav.encoder_reference().established()) {
           const Eigen::Quaterniond q_h_true =
               truth.q_nb *

@@ -24,9 +24,11 @@
 namespace ridanet::nav {
 
 // The filter's noise model for a simulated unit's error parameters at sample interval dt.
-// Gauss-Markov drifts much shorter than a stop (tau < 20 s) are folded into the white noise
-// (density^2 += 2 sigma^2 tau, their long-term effect); longer ones become a bias random walk
-// q = 2 sigma^2 / tau (their short-term effect). Quantisation adds lsb^2 / 12 per sample.
+// Gauss-Markov drifts shorter than a stop (tau < 20 s: the Memsense's 5 s gyro and 15 s
+// accelerometer drifts) become the filter's drift states with the unit's sigma and tau (they
+// were folded into the white noise before, which no single density does right at the aiding's
+// 0.1-10 s); longer ones become a bias random walk q = 2 sigma^2 / tau (their short-term
+// effect over a stop). Quantisation adds lsb^2 / 12 per sample.
 // A long drift that is the whole of an axis' bias becomes a Gauss-Markov bias state
 // (FilterNoise::gyro_gauss_markov_axes); spins: the stop will rotate about body z, so the x/y
 // gyro misalignment turns into a constant bias (M w_z) and those axes stay constant + walk.
@@ -103,8 +105,11 @@ struct MethodSummary {
 
 // Gyrocompassing bound (Cramer-Rao, white rate noise only) on the azimuth after a stop of T s
 // with nothing but the Earth rate to see azimuth by: sigma >= N / (W cos L sqrt(T)). N is the
-// filter's effective angle random walk (rad/sqrt(s); includes folded short Gauss-Markov drift).
+// filter's effective angle random walk (rad/sqrt(s); effective_arw_rad_per_sqrt_s).
 double gyrocompass_azimuth_bound_rad(double arw_rad_per_sqrt_s, double latitude_rad, double stop_s);
+// The effective angle random walk over a stop: the white density and, where the filter has
+// gyro drift states, the drift's long-term density^2 2 sigma^2 tau.
+double effective_arw_rad_per_sqrt_s(const FilterNoise& noise);
 // The bound combined with a Gaussian prior: (1/prior^2 + 1/bound^2)^-1/2.
 double combine_with_prior_rad(double bound_rad, double prior_rad);
 

@@ -15,6 +15,7 @@
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "nav/attitude.hpp"
 #include "nav/consistency.hpp"
@@ -34,7 +35,7 @@ MonteCarloResult run(const char* imu, int runs, std::uint64_t seed) {
 }
 }  // namespace
 
-TEST(MonteCarlo, FilterNoiseFoldsShortGaussMarkovIntoWhiteNoise) {
+TEST(MonteCarlo, FilterNoiseGivesShortGaussMarkovDriftsTheirOwnStates) {
   ImuErrorParams e;
   e.gyro.white_noise_density = 1e-3;
   e.gyro.gauss_markov_sigma = 2e-4;
@@ -42,8 +43,15 @@ TEST(MonteCarlo, FilterNoiseFoldsShortGaussMarkovIntoWhiteNoise) {
   e.accel.gauss_markov_sigma = 1e-3;
   e.accel.gauss_markov_correlation_time_s = 100.0;
   const FilterNoise n = filter_noise_for(e, 1.0 / 150.0);
-  EXPECT_NEAR(n.gyro_arw_rad_per_sqrt_s, std::sqrt(1e-6 + 2.0 * 4e-8 * 5.0), 1e-15);
+  // The 5 s drift is a drift state with the unit's sigma and tau, not white noise...
+  EXPECT_EQ(n.gyro_arw_rad_per_sqrt_s, 1e-3);
+  EXPECT_EQ(n.gyro_drift_sigma_radps, 2e-4);
+  EXPECT_EQ(n.gyro_drift_tau_s, 5.0);
   EXPECT_EQ(n.gyro_bias_rw_radps_per_sqrt_s, 0.0);
+  // ... and the bound still sees its long-term density 2 sigma^2 tau.
+  EXPECT_NEAR(effective_arw_rad_per_sqrt_s(n), std::sqrt(1e-6 + 2.0 * 4e-8 * 5.0), 1e-15);
+  // A 100 s drift stays a bias random walk (no drift state).
+  EXPECT_FALSE(n.has_accel_drift());
   EXPECT_NEAR(n.accel_bias_rw_mps2_per_sqrt_s, 1e-3 * std::sqrt(2.0 / 100.0), 1e-15);
 }
 
@@ -115,7 +123,7 @@ TEST(MonteCarlo, BoundReproducesThePublishedTwoMinuteFigures) {
   for (const auto& [name, published] : cases) {
     const FilterNoise n = filter_noise_for(imu_error_params(imu_preset_by_name(name)), 1.0 / 150);
     const double bound_deg =
-        gyrocompass_azimuth_bound_rad(n.gyro_arw_rad_per_sqrt_s, lat, 120.0) * kRadToDeg;
+        gyrocompass_azimuth_bound_rad(effective_arw_rad_per_sqrt_s(n), lat, 120.0) * kRadToDeg;
     EXPECT_NEAR(bound_deg / published, 1.0, 0.02) << name << ": " << bound_deg;
   }
 }
@@ -193,22 +201,49 @@ TEST(MonteCarlo, EveryStateNeesIsInItsBandForStim300) {
   expect_every_state_in_band("stim300", 24, 22, {});
 }
 
-TEST(MonteCarlo, EveryStateNeesIsInItsBandForMemsenseExceptItsFoldedDrifts) {
-  constexpr const char* kFolded =
-      "the 5 s gyro / 15 s accelerometer Gauss-Markov drifts (thesis App. C) are folded into "
-      "white noise: more high-frequency noise than the sensor has";
+TEST(MonteCarlo, EveryStateNeesIsInItsBandForMemsense) {
+  // With the 5 s gyro / 15 s accelerometer drifts as drift states (they were folded into white
+  // noise: velocity and R-IDA tilt under-confident, 0.27-0.74 over 200 runs).
   expect_every_state_in_band("memsense", 24, 23,
-                             {{AidingMethod::kRida, kVelocity + 0, kFolded},
-                              {AidingMethod::kRida, kVelocity + 1, kFolded},
-                              {AidingMethod::kRida, kVelocity + 2, kFolded},
-                              {AidingMethod::kRida, kAttitude + 0, kFolded},
-                              {AidingMethod::kRida, kAttitude + 1, kFolded},
-                              {AidingMethod::kZupt, kVelocity + 0, kFolded},
-                              {AidingMethod::kZupt, kVelocity + 1, kFolded},
-                              {AidingMethod::kZupt, kVelocity + 2, kFolded},
-                              {AidingMethod::kZupt, kGyroScaleZ, kGyroScaleUnobservable},
+                             {{AidingMethod::kZupt, kGyroScaleZ, kGyroScaleUnobservable},
                               {AidingMethod::kZupt, kAccelBias + 2,
                                "vertical channel, as for the ADIS16488A (0.49 over 200 runs)"}});
+}
+
+TEST(MonteCarlo, MemsenseVelocityAndTiltAreConsistentWithDriftStates) {
+  // The states the folded drifts left under-confident (200 runs before: velocity 0.50-0.74,
+  // R-IDA tilt 0.27-0.42; nav-trust section 5), and the drift states themselves, against the
+  // chi-square band for these runs (Bonferroni for the states tested together). Before the
+  // drift states the R-IDA tilt was below this band's low end.
+  constexpr int kRuns = 60;
+  MonteCarloConfig c;
+  c.preset = imu_preset_by_name("memsense");
+  c.runs = kRuns;
+  c.seed = 24;
+  c.thesis_metric_runs = 0;
+  const MonteCarloResult r = run_thesis_monte_carlo(c);
+  struct Case {
+    const MethodSummary* s;
+    const char* method;
+    int index;
+  };
+  std::vector<Case> cases;
+  for (int k = 0; k < 3; ++k) {
+    cases.push_back({&r.rida, "rida", kVelocity + k});
+    cases.push_back({&r.zupt, "zupt", kVelocity + k});
+    cases.push_back({&r.rida, "rida", kGyroDrift + k});
+    cases.push_back({&r.rida, "rida", kAccelDrift + k});
+  }
+  cases.push_back({&r.rida, "rida", kAttitude + 0});
+  cases.push_back({&r.rida, "rida", kAttitude + 1});
+  const NeesBand band = nees_band(kRuns, 1, bonferroni_z(0.05, static_cast<int>(cases.size())));
+  RecordProperty("band", std::to_string(band.low) + " " + std::to_string(band.high));
+  for (const Case& k : cases) {
+    ASSERT_TRUE(k.s->nees.used(k.index)) << state_name(k.index);
+    EXPECT_TRUE(band.contains(k.s->nees.mean(k.index)))
+        << k.method << " " << state_name(k.index) << ": " << k.s->nees.mean(k.index) << " outside ["
+        << band.low << ", " << band.high << "]";
+  }
 }
 
 TEST(MonteCarlo, SpinAxisScaleDrawnFromItsPriorIsInBandWithoutTheSpinUpOutage) {
