@@ -142,6 +142,9 @@ Eigen::Matrix3d enu_from_ned() {
 MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
   if (mc.runs < 1) throw std::invalid_argument("monte carlo: runs must be >= 1");
   if (!(mc.rotate_s > 0.0)) throw std::invalid_argument("monte carlo: rotate_s must be > 0");
+  if (!std::isfinite(mc.rida_rate_dps) || mc.rida_rate_dps == 0.0) {
+    throw std::invalid_argument("monte carlo: rida_rate_dps must be finite and non-zero");
+  }
   if (!(std::abs(mc.table_roll_deg) < 90.0) || !(std::abs(mc.table_pitch_deg) < 90.0)) {
     throw std::invalid_argument(
         "monte carlo: table_roll_deg and table_pitch_deg must be within (-90, 90) deg");
@@ -205,7 +208,7 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
       sim.table.azimuth_rad = mc.azimuth_deg * kDegToRad;
       if (method == AidingMethod::kRida) {
         sim.profile = {ProfileSegment::hold(mc.static_s),
-                       ProfileSegment::run(kRidaRate_dps * kDegToRad, mc.rotate_s)};
+                       ProfileSegment::run(mc.rida_rate_dps * kDegToRad, mc.rotate_s)};
       } else {
         sim.profile = {ProfileSegment::hold(mc.static_s + mc.rotate_s)};
       }
@@ -269,9 +272,13 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
         StateMatrix p = StateMatrix::Zero();
         NavOutput o;
         double azimuth_error_rad = 0.0;
-      } scored;
+      } scored, s_start;
       bool epoch = false;
-      nav.on_epoch = [&epoch](const NavOutput&) { epoch = true; };
+      int epochs = 0;
+      nav.on_epoch = [&epoch, &epochs](const NavOutput&) {
+        epoch = true;
+        ++epochs;
+      };
       auto score = [&](const TableTruth& truth) {
         Scored r;
         r.o = nav.output();
@@ -309,6 +316,8 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
         epoch = false;
         nav.push(step.measurement, step.encoder.angle_rad);
         if (epoch) scored = score(step.truth);
+        // Epoch 1 is the alignment's own; epoch 2 the stop's first propagated one.
+        if (epoch && epochs == 2) s_start = scored;
         if (replica && index >= replica_start && nav.aligned()) {
           if (!thesis) {
             thesis.emplace(tc, enu_from_ned() * nav.state().q_nb.toRotationMatrix());
@@ -332,6 +341,7 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
             std::abs(sv.heading.h_attitude.x()) * o.attitude_sigma_rad.x() * kRadToDeg;
       }
       s.nees.add(scored.e - scored.x, scored.p);
+      s.nees_start.add(s_start.e - s_start.x, s_start.p);
     }
     if (mc.progress) mc.progress(run + 1, mc.runs);
   }

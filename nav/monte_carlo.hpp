@@ -20,6 +20,7 @@
 #include "nav/imu_preset.hpp"
 #include "nav/magnetic_reference.hpp"
 #include "nav/navigator.hpp"
+#include "nav/rida_table.hpp"
 
 namespace ridanet::nav {
 
@@ -51,6 +52,9 @@ struct MonteCarloConfig {
   double initial_azimuth_sigma_deg = 2.0;
   double static_s = 120.0;
   double rotate_s = 120.0;
+  // The table's R-IDA rate, signed: + turns the body about +z (thesis: 281.25 deg/s); the
+  // capsule's motor can turn either way.
+  double rida_rate_dps = kRidaRate_dps;
   TimeInterval outage{120.0, 135.0};
   double update_interval_s = 0.1;
   // Linearize the filter about the known specific force at rest (the consistency fix); false
@@ -96,6 +100,12 @@ struct MethodSummary {
   // Every state's mean e_i^2 / P_ii against truth (biases: the effective error the sensor
   // realised, see monte_carlo.cpp), and the pooled mean NEES.
   PerStateNees nees;
+  // The same at the stop's first filter epoch (one update interval after the alignment, the
+  // spin-up's cross-axis variance added): the realised errors against the prior. A state the
+  // stop observes weakly (ADIS16488A R-IDA x/y gyro bias: its end error is 0.63 x its start
+  // error) ends with about the NEES it started with, so a sample whose draws run wide or
+  // narrow shows here first (docs/nav-results.md, branch spinsign).
+  PerStateNees nees_start;
   // Mean over the replica runs of the thesis filter's own azimuth state at the end (its metric).
   double thesis_metric_deg = 0.0;
   std::vector<double> thesis_metric_runs_deg;

@@ -126,13 +126,13 @@ nlohmann::json magnetometer_json(const nav::MonteCarloResult& r) {
             {"tilt_times_tan_dip", r.mag_tilt_share_deg}}}};
 }
 
-nlohmann::json per_state_json(const nav::MethodSummary& s, bool median = false) {
+nlohmann::json per_state_json(const nav::PerStateNees& n, bool median = false) {
   nlohmann::json j = nlohmann::json::object();
   for (int i = 0; i < nav::kStateCount; ++i) {
     // States the method never holds (zero variance: the encoder reference without R-IDA) are
     // left out rather than reported as a perfect 0.
-    if (s.nees.used(i)) {
-      j[std::string(nav::state_name(i))] = median ? s.nees.median(i) : s.nees.mean(i);
+    if (n.used(i)) {
+      j[std::string(nav::state_name(i))] = median ? n.median(i) : n.mean(i);
     }
   }
   return j;
@@ -164,6 +164,13 @@ void run_monte_carlo(const NavArgs& a) {
   mc.runs = a.runs;
   mc.seed = a.seed;
   mc.rotate_s = a.stop_s;
+  // The R-IDA table rate, signed (the sense of the spin), when given.
+  if (a.rida_rate_dps) {
+    if (!std::isfinite(*a.rida_rate_dps) || *a.rida_rate_dps == 0.0) {
+      bad_input("--rida-rate-dps must be finite and non-zero (sign = sense of the spin)");
+    }
+    mc.rida_rate_dps = *a.rida_rate_dps;
+  }
   mc.update_interval_s = a.update_interval_s;
   mc.linearize_at_rest = !a.estimated_linearization;
   mc.first_estimate_attitude = !a.current_attitude_jacobian;
@@ -201,7 +208,7 @@ void run_monte_carlo(const NavArgs& a) {
                        {"static_s", mc.static_s},
                        {"rotation_s", mc.rotate_s},
                        {"stop_s", mc.rotate_s},
-                       {"rotation_rate_dps", nav::kRidaRate_dps},
+                       {"rotation_rate_dps", mc.rida_rate_dps},
                        {"outage_s", {mc.outage.start_s, mc.outage.end_s}}};
     auto method = [&j](const std::string& name, const nav::MethodSummary& s) {
       j[name + "_mean_azimuth_error_deg"] = s.mean_abs_error_deg;
@@ -211,14 +218,17 @@ void run_monte_carlo(const NavArgs& a) {
       j[name + "_mean_nees_azimuth"] = s.mean_nees_azimuth;
       j[name + "_azimuth_nees"] = s.mean_nees_azimuth;
       j[name + "_pooled_nees"] = s.nees.pooled_mean();
-      j[name + "_per_state_nees"] = per_state_json(s);
+      j[name + "_per_state_nees"] = per_state_json(s.nees);
       // chi-square(1) median 0.4549 when consistent (PerStateNees::median).
-      j[name + "_per_state_nees_median"] = per_state_json(s, true);
+      j[name + "_per_state_nees_median"] = per_state_json(s.nees, true);
+      // The realised errors against the prior at the stop's first epoch: where a weakly
+      // observed state's end NEES comes from (nav/monte_carlo.hpp, MethodSummary::nees_start).
+      j[name + "_per_state_nees_start"] = per_state_json(s.nees_start);
       j[name + "_azimuth_errors_deg"] = s.azimuth_error_deg;
     };
     method("rida", r.rida);
     method("zupt", r.zupt);
-    j["per_state_nees"] = per_state_json(chosen);
+    j["per_state_nees"] = per_state_json(chosen.nees);
     j["nees_band_95"] = {r.nees_band.low, r.nees_band.high};
     j["gyro_arw_effective_deg_per_sqrt_h"] = r.gyro_arw_rad_per_sqrt_s * nav::kRadToDeg * 60.0;
     j["azimuth_bound_deg"] = r.azimuth_bound_deg;
@@ -234,9 +244,10 @@ void run_monte_carlo(const NavArgs& a) {
   }
   std::cout << fmt::format(
       "Thesis experiment ({}, {} runs, seed {}): 70 deg azimuth, 2 deg initial sigma,\n"
-      "120 s static + {:g} s stop ({} at 281.25 deg/s; ZUPT: static), reference outage "
+      "120 s static + {:g} s stop ({} at {:g} deg/s; ZUPT: static), reference outage "
       "120-135 s\n\n",
-      r.imu, r.runs, r.seed, mc.rotate_s, a.aiding == "rida+mag" ? "R-IDA+mag" : "R-IDA");
+      r.imu, r.runs, r.seed, mc.rotate_s, a.aiding == "rida+mag" ? "R-IDA+mag" : "R-IDA",
+      mc.rida_rate_dps);
   std::cout << fmt::format("{:<8} {:>14} {:>10} {:>10} {:>12} {:>10} {:>12} {:>10}\n", "method",
                            "mean |err| deg", "rms deg", "std deg", "filter 1s", "az NEES",
                            "thesis-like", "thesis");
@@ -568,7 +579,9 @@ void add_nav_command(CLI::App& app) {
   cmd->add_option("--outage", args->outages,
                   "Reference outage START:END (s), prediction only; repeatable");
   cmd->add_option("--rida-rate-dps", args->rida_rate_dps,
-                  "Commanded table rate for R-IDA when the record has no encoder column");
+                  "Commanded table rate for R-IDA when the record has no encoder column (Monte "
+                  "Carlo: the table's signed rate, default the thesis' 281.25; - spins the other "
+                  "way)");
   cmd->add_option("--rida-start-s", args->rida_start_s, "When that rotation starts")
       ->capture_default_str();
   cmd->add_option("--thesis-accel-scale", args->thesis_accel_scale,
