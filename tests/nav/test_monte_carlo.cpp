@@ -12,12 +12,15 @@
 
 #include <functional>
 #include <initializer_list>
+#include <map>
 #include <random>
 #include <string>
 #include <utility>
 
 #include "nav/attitude.hpp"
 #include "nav/consistency.hpp"
+#include "nav/imu_error_model.hpp"
+#include "nav/imu_preset.hpp"
 #include "nav/monte_carlo.hpp"
 #include "nav/navigator.hpp"
 
@@ -359,4 +362,75 @@ TEST(MonteCarlo, RidaOnAnInclinedStopClaimsNoHeadingItDoesNotHave) {
         << state_name(i) << ": " << r.rida.nees.mean(i) << " outside [" << band.low << ", "
         << band.high << "]";
   }
+}
+
+TEST(MonteCarlo, RejectsAZeroRidaRate) {
+  MonteCarloConfig c;
+  c.runs = 1;
+  c.rida_rate_dps = 0.0;
+  EXPECT_THROW(run_thesis_monte_carlo(c), std::invalid_argument);
+}
+
+TEST(MonteCarlo, EveryStateNeesIsInItsBandForAdis16488aSpinningTheOtherWay) {
+  // The capsule's motor turns either way; the reversed spin must be as consistent as the
+  // thesis' (EveryStateNeesIsInItsBandForAdis16488a: same runs, seed and open states).
+  expect_every_state_in_band(
+      "adis16488a", 24, 21,
+      {{AidingMethod::kZupt, kGyroScaleZ, kGyroScaleUnobservable},
+       {AidingMethod::kZupt, kAccelBias + 2,
+        "vertical channel: the estimated tilt couples db_h into db_z to first order, the true "
+        "coupling is second order (0.52 over 200 runs; docs/nav-results.md item 7)"}},
+      [](MonteCarloConfig& c) { c.rida_rate_dps = -kRidaRate_dps; });
+}
+
+TEST(MonteCarlo, SpinSenseSetsTheXyGyroBiasTheStopStartsWith) {
+  // Under the spin w the x/y gyros read b + M_xz,yz w: the effective bias the filter's x/y
+  // bias states start the stop with is b + M w for one sense and b - M w for the other, the
+  // same unit. Its start NEES is computed here a second way, from the unit's drawn errors
+  // (ImuErrorModel, the Monte Carlo's per-run seeds) against the prior the filter states
+  // (turn-on and Gauss-Markov spread, plus the spin-up's sigma_M^2 w^2). Seed 23's 24 units
+  // draw b_x and M_xz with the same sign more often than not: + 1.55, - 0.66 (y: 1.09 / 0.95).
+  // A stop observes the x/y bias weakly (the R-IDA end error is about 0.63 of the start's),
+  // so the end NEES follows the start's: a sample of units, not the spin sense, is what made
+  // seeds 1-6 look over-confident on x for + only (docs/nav-results.md, branch spinsign).
+  constexpr int kRuns = 24;
+  constexpr std::uint64_t kSeed = 23;
+  const ImuPreset preset = imu_preset_by_name("adis16488a");
+  const ImuErrorParams params = imu_error_params(preset, CalibrationState::kCalibrated);
+  const double w = kRidaRate_dps * kDegToRad;
+  const double prior_b = initial_sigma_for(params, 2.0 * kDegToRad).gyro_bias_radps;
+  const double var0 = prior_b * prior_b + std::pow(params.gyro.misalignment_sigma_rad * w, 2);
+  std::map<double, MonteCarloResult> by_sense;
+  for (const double sense : {1.0, -1.0}) {
+    MonteCarloConfig c;
+    c.preset = preset;
+    c.runs = kRuns;
+    c.seed = kSeed;
+    c.thesis_metric_runs = 0;
+    c.rida_rate_dps = sense * kRidaRate_dps;
+    by_sense[sense] = run_thesis_monte_carlo(c);
+    for (int axis = 0; axis < 2; ++axis) {
+      double expected = 0.0;
+      for (int run = 0; run < kRuns; ++run) {
+        const ImuErrorModel unit(params, derive_seed(kSeed, static_cast<std::uint64_t>(run) + 1));
+        const RealisedTriadErrors& g = unit.gyro_errors();
+        expected += std::pow(g.bias(axis) + sense * w * g.scale_misalignment(axis, 2), 2) / var0;
+      }
+      expected /= kRuns;
+      const double got = by_sense[sense].rida.nees_start.mean(kGyroBias + axis);
+      RecordProperty(
+          std::string(sense > 0 ? "plus_" : "minus_") + std::string(state_name(kGyroBias + axis)),
+          std::to_string(got) + " start, " +
+              std::to_string(by_sense[sense].rida.nees.mean(kGyroBias + axis)) + " end");
+      // 3 %: the Gauss-Markov drift's 2 min of wander and the measured (noisy) spin rate in
+      // the spin-up variance, neither in the second computation.
+      EXPECT_NEAR(got, expected, 0.03 * expected)
+          << (sense > 0 ? "+" : "-") << " spin, " << state_name(kGyroBias + axis);
+    }
+  }
+  EXPECT_GT(by_sense[1.0].rida.nees_start.mean(kGyroBias),
+            2.0 * by_sense[-1.0].rida.nees_start.mean(kGyroBias));
+  // And the end follows the start (x: +/- 1.55 / 0.66 at the start).
+  EXPECT_GT(by_sense[1.0].rida.nees.mean(kGyroBias),
+            1.5 * by_sense[-1.0].rida.nees.mean(kGyroBias));
 }
