@@ -106,6 +106,19 @@ TEST(NavCommand, MonteCarloTakesTheTableAzimuthAndTheOutage) {
   EXPECT_NE(two.err.find("--outage"), std::string::npos) << two.err;
 }
 
+TEST(NavCommand, MonteCarloTakesTheSpinSenseAndReportsTheStartNees) {
+  const RunResult r =
+      run("--monte-carlo --runs 1 --imu adis16488a --json --seed 3 --rida-rate-dps -281.25");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["experiment"]["rotation_rate_dps"].get<double>(), -281.25);
+  EXPECT_TRUE(j["rida_per_state_nees_start"].contains("gyro_bias_x")) << r.out;
+  EXPECT_TRUE(j["zupt_per_state_nees_start"].contains("gyro_bias_x")) << r.out;
+  const RunResult zero = run("--monte-carlo --runs 1 --imu adis16488a --json --rida-rate-dps 0");
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_NE(zero.err.find("--rida-rate-dps"), std::string::npos) << zero.err;
+}
+
 TEST(NavCommand, MonteCarloRejectsUnknownImu) {
   const RunResult r = run("--monte-carlo --runs 1 --imu gyro9000 --json");
   EXPECT_EQ(r.exit_code, 2);
