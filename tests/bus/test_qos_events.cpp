@@ -353,8 +353,16 @@ TEST_P(QosEvents, DeadlineMissedIsReported) {
   auto w = pw->writer<NavState>("test/deadline", q);
   ASSERT_TRUE(w.wait_for_readers(1, in(20s)));
   ASSERT_TRUE(r.wait_for_writers(1, in(20s)));
-  w.write(samples::make_sample<NavState>(1));
-  ASSERT_TRUE(r.wait_for_samples(1, in(10s)));
+  // Written until one arrives: a Cyclone 0.10 reader drops a Fast writer's sample that reaches
+  // it before the writer's first heartbeat does, and then starts after that heartbeat's last
+  // sequence number (DDS-NOTES, "Interop"); under load the match races the heartbeat.
+  const auto first_by = in(10s);
+  bool got = false;
+  for (int n = 1; !got && bus::Clock::now() < first_by; ++n) {
+    w.write(samples::make_sample<NavState>(n));
+    got = r.wait_for_samples(1, in(200ms));
+  }
+  ASSERT_TRUE(got) << "no sample in 10 s of writes every 200 ms";
   EXPECT_EQ(r.deadline_missed().total_count, 0);
   // No more samples: the reader must report the missed deadline.
   ASSERT_TRUE(r.wait_for_deadline_missed(1, in(3s))) << "no deadline-missed report";
