@@ -95,9 +95,14 @@ constexpr TimeNs kJoinDeliveryMargin_ns = 50'000'000;  // station_host.cpp's, at
 // and then a station counts a live neighbour gone, and takes it back with that neighbour's next
 // message, as the DDS host does. Outcomes then differ from the virtual air (decisions go ahead
 // without the neighbour), but no promise may break and no frame may come late.
+// A freeze (SIGSTOP, a starved process) is one station that takes no step and whose messages
+// stay in their channels for `freeze_rounds` rounds: its neighbours count it gone at the start,
+// and it counts every neighbour gone when it thaws (its own leases ran out meanwhile).
 struct Flaps {
   std::uint64_t seed = 0;
-  unsigned one_in = 0;  // a loss on about one round in this many
+  unsigned one_in = 0;         // a loss on about one round in this many
+  unsigned freeze_one_in = 0;  // a freeze on about one round in this many (0: none)
+  int freeze_rounds = 2000;
 };
 
 // Runs the string with every station its own ConservativeStation; `pace_step_ns` > 0 paces
@@ -166,6 +171,14 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
     sinks[i].frames.clear();
   };
   TimeNs pace = pace_step_ns > 0 ? 0 : kNever;
+  std::size_t frozen = 0;
+  int freeze_left = 0;
+  auto frozen_for = [&](std::size_t i) { return freeze_left > 0 && i == frozen; };
+  auto lose = [&](std::size_t to, std::size_t from) {
+    if (lost[to][from]) return;
+    lost[to][from] = true;
+    st[to]->set_present(static_cast<int>(from), false, pace);
+  };
   for (std::size_t i = 0; i < n; ++i) send(i, true);
   auto hand = [&](std::size_t from, std::size_t to, const Message& msg) {
     std::visit(
@@ -230,11 +243,18 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
     if (flaps && flap_rng() % flaps->one_in == 0) {
       const std::size_t to = flap_rng() % n;
       const auto& nbs = cfgs[to].neighbours;
-      const auto from = static_cast<std::size_t>(nbs[flap_rng() % nbs.size()].index);
-      if (!lost[to][from]) {
-        lost[to][from] = true;
-        st[to]->set_present(static_cast<int>(from), false, pace);
-      }
+      lose(to, static_cast<std::size_t>(nbs[flap_rng() % nbs.size()].index));
+    }
+    if (freeze_left > 0 && --freeze_left == 0) {
+      for (const Neighbour& nb : cfgs[frozen].neighbours)
+        lose(frozen, static_cast<std::size_t>(nb.index));
+    }
+    if (flaps && flaps->freeze_one_in > 0 && freeze_left == 0 &&
+        flap_rng() % flaps->freeze_one_in == 0) {
+      frozen = flap_rng() % n;
+      freeze_left = flaps->freeze_rounds;
+      for (const Neighbour& nb : cfgs[frozen].neighbours)
+        lose(static_cast<std::size_t>(nb.index), frozen);
     }
     bool all_done = true;
     for (auto& s : st) all_done = all_done && s->finished();
@@ -244,7 +264,7 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
     const std::size_t from = rng() % n;
     const std::size_t to = rng() % n;
     auto& q = ch[from][to];
-    if (!q.empty() && rng() % 2 == 0) {
+    if (!q.empty() && rng() % 2 == 0 && !frozen_for(from) && !frozen_for(to)) {
       const std::size_t k = 1 + rng() % q.size();
       for (std::size_t j = 0; j < k; ++j) {
         hand(from, to, q.front());
@@ -252,6 +272,7 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
       }
       continue;
     }
+    if (frozen_for(to)) continue;
     if (dead(to) || (restart && phase == 2 && to == restart->victim) || waits_to_hear(to)) continue;
     st[to]->step(pace, sinks[to]);
     send(to, false);
@@ -447,8 +468,9 @@ void restart_keeps_promises(const std::vector<StationConfig>& cfgs,
   }
 }
 
-// Flapping liveliness (Flaps above) on the main job's string and a 30 m string where stations
-// do not all hear each other, paced and at pace max: promises hold and nothing comes late.
+// Flapping liveliness and freezes (Flaps above) on the main job's string and a 30 m string where
+// stations do not all hear each other, paced and at pace max: promises hold and nothing comes
+// late.
 TEST(ConservativeStation, FlappingLivelinessBreaksNoPromise) {
   Scenario spaced = default_scenario();
   spaced.stations = 8;
@@ -458,7 +480,7 @@ TEST(ConservativeStation, FlappingLivelinessBreaksNoPromise) {
     const auto sp = synthetic_stream_for(sc);
     for (std::uint64_t seed : {41u, 42u, 43u, 44u, 45u, 46u, 47u, 48u}) {
       for (TimeNs pace_step : {TimeNs{0}, TimeNs{1'000'000}}) {
-        const Flaps f{seed, 200};
+        const Flaps f{seed, 200, 4000};
         const auto c =
             run_conservative(cfgs, sp, 3'000'000'000, seed, pace_step, std::nullopt, nullptr, &f);
         EXPECT_EQ(c.violations, 0u)
