@@ -15,7 +15,12 @@
 //     separate tilt from horizontal accelerometer bias. Without rotation the gyro couplings
 //     eps' = C_nb db_g + C_nb e_z w_z ds_z use it too; under rotation they keep the current
 //     estimate (the rotation makes tilt and the encoder the spin-axis angle observable: a
-//     first-estimate tilt times the prior scale error at 4.9 rad/s is a spurious tilt rate).
+//     first-estimate tilt times the prior scale error at 4.9 rad/s is a spurious tilt rate);
+//   * without rotation the spin-axis rate the scale error multiplies, eps' = C_nb e_z w_z ds_z, is
+//     the Earth rate's body-z component, not the measured one: at rest the measured rate is
+//     gyro noise (a Memsense's 2e-3 rad/s over a 0.1 s window) on 5e-5 rad/s of Earth rate, and a
+//     coupling that follows that noise makes the scale "observable" wherever C_nb e_z has a
+//     horizontal part (an inclined stop), through the noise itself.
 #pragma once
 
 #include <cstddef>
@@ -50,10 +55,12 @@ class StopLinearization {
   // One mechanization step dt into the filter's window. c_nb: the current estimate during the
   // step; f_ned: its estimated specific force; gyro_z: compensated spin-axis rate. at_stop: the
   // tool is known to be at rest now; rotating: the capsule spins about body z (R-IDA);
-  // encoder_rad: the capsule angle during the step (nullopt: the angle at begin()).
+  // encoder_rad: the capsule angle during the step (nullopt: the angle at begin());
+  // earth_rate_ned: w_ie in n, the body's true rate at a stop without rotation.
   void accumulate(ErrorStateFilter& filter, bool at_stop, bool rotating,
                   const Eigen::Matrix3d& c_nb, std::optional<double> encoder_rad,
-                  const Eigen::Vector3d& f_ned, double gyro_z, double dt) const;
+                  const Eigen::Vector3d& f_ned, double gyro_z, double dt,
+                  const Eigen::Vector3d& earth_rate_ned_radps) const;
   // Covariance prediction over the accumulated window at the navigation state s.
   void predict(ErrorStateFilter& filter, bool at_stop, const NavState& s) const;
 
