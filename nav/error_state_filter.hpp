@@ -79,7 +79,8 @@ class ErrorStateFilter {
 
   // --- process model -------------------------------------------------------------------------
   // Adds one mechanization step (dt) to the current prediction window: attitude C_nb, specific
-  // force in n, and the spin-axis (body z) rate.
+  // force in n, and the spin-axis (body z) rate the scale error multiplies: the true rate, as
+  // well as it is known (StopLinearization passes the Earth rate's share at a still stop).
   void accumulate(const Eigen::Matrix3d& c_nb, const Eigen::Vector3d& f_ned_mps2,
                   double gyro_z_radps, double dt_s);
   // The same with a separate attitude for the accelerometer-bias coupling dv' = C db_a
