@@ -60,7 +60,7 @@ class StopLinearization {
   void accumulate(ErrorStateFilter& filter, bool at_stop, bool rotating,
                   const Eigen::Matrix3d& c_nb, std::optional<double> encoder_rad,
                   const Eigen::Vector3d& f_ned, double gyro_z, double dt,
-                  const Eigen::Vector3d& earth_rate_ned_radps) const;
+                  const Eigen::Vector3d& earth_rate_ned) const;
   // Covariance prediction over the accumulated window at the navigation state s.
   void predict(ErrorStateFilter& filter, bool at_stop, const NavState& s) const;
 
