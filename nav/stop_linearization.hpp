@@ -56,11 +56,11 @@ class StopLinearization {
   // step; f_ned: its estimated specific force; gyro_z: compensated spin-axis rate. at_stop: the
   // tool is known to be at rest now; rotating: the capsule spins about body z (R-IDA);
   // encoder_rad: the capsule angle during the step (nullopt: the angle at begin());
-  // earth_rate_ned: w_ie in n, the body's true rate at a stop without rotation.
+  // w_ie_ned_radps: w_ie in n, the body's true rate at a stop without rotation.
   void accumulate(ErrorStateFilter& filter, bool at_stop, bool rotating,
                   const Eigen::Matrix3d& c_nb, std::optional<double> encoder_rad,
                   const Eigen::Vector3d& f_ned, double gyro_z, double dt,
-                  const Eigen::Vector3d& earth_rate_ned) const;
+                  const Eigen::Vector3d& w_ie_ned_radps) const;
   // Covariance prediction over the accumulated window at the navigation state s.
   void predict(ErrorStateFilter& filter, bool at_stop, const NavState& s) const;
 
