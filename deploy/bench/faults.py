@@ -3,7 +3,7 @@
 
 Runs the whole system (`ridanet up --source capsule`: capsule, motor, radios, navigator), injects
 one kind of fault into it while it runs, and reports per fault:
-  - detection: from the fault to the first "neighbour V not alive (DDS liveliness)" line of a
+  - detection: from the fault to the first "neighbour V not alive (DDS liveliness; ...)" line of a
     neighbour's log;
   - reroute: from the fault to the first "route change (uplink) ... V -> W" line (a station below
     V stops sending to it);

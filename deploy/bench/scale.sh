@@ -23,10 +23,11 @@ for n in "${@:-10 100 400}"; do
     cat "${BENCH_OUT}/${name}"/logs/*.log 2>/dev/null | awk '
       /dropped a payload/ { drops[$NF]++ }
       /route change/ { routes++ }
-      /\(DDS liveliness\)/ { if ($0 ~ /not alive/) lost++; else back++ }
+      /\(DDS liveliness[;)]/ { if ($0 ~ /not alive/) lost++; else back++ }
+      /DDS reports neighbour .* not alive, but/ { overruled++ }
       END {
         d = ""; for (r in drops) d = d " " r " " drops[r]
-        printf "  stations logged: drops%s; route changes %d; neighbours not alive %d, alive again %d\n",
-               (d == "" ? " 0" : d), routes, lost, back }'
+        printf "  stations logged: drops%s; route changes %d; neighbours not alive %d, alive again %d; losses overruled while samples came %d\n",
+               (d == "" ? " 0" : d), routes, lost, back, overruled }'
   done
 done
