@@ -168,6 +168,9 @@ struct OnlineOutput {
   Eigen::Vector3d vel_ned_mps = Eigen::Vector3d::Zero();
   Eigen::Vector3d vel_sigma_mps = Eigen::Vector3d::Zero();
   double lat_rad = 0.0, lon_rad = 0.0, height_m = 0.0;
+  // The turn-on bias estimates. A unit's short Gauss-Markov drifts (the Memsense's 5 s gyro and
+  // 15 s accelerometer drifts) are estimated apart and compensated too, but are not in these:
+  // they change within seconds and would make the published bias wander.
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   double gyro_scale_z = 0.0;
