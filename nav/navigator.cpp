@@ -55,8 +55,8 @@ Navigator::Navigator(NavigatorConfig config)
     : config_(std::move(config)),
       filter_(config_.sigma0, config_.noise),
       stop_lin_({.at_rest = config_.linearize_at_rest,
-                 .first_estimate_attitude = config_.first_estimate_attitude}),
-      earth_rate_ned_(earth_rate_ned_radps(config_.lat_rad)) {
+                 .first_estimate_attitude = config_.first_estimate_attitude,
+                 .w_ie_ned_radps = earth_rate_ned_radps(config_.lat_rad)}) {
   if (!(config_.update_interval_s > 0.0)) {
     throw std::invalid_argument("NavigatorConfig.update_interval_s must be > 0");
   }
@@ -169,7 +169,7 @@ bool Navigator::push(const ImuMeasurement& m, std::optional<double> encoder_angl
   // 0.2 deg/s spin-axis bias turns the estimate by 24 deg in 2 min), so they stay at the first.
   stop_lin_.accumulate(filter_, mode_at(m.time_s) != NavMode::kFree,
                        config_.method == AidingMethod::kRida, c_nb, encoder_angle_rad, c_nb * accel,
-                       gyro.z(), dt, earth_rate_ned_);
+                       gyro.z(), dt);
   mech_->update(gyro * dt, accel * dt, dt);
   prev_ = m;
   if (config_.magnetometer && !survey_done_ && encoder_angle_rad) {

@@ -174,8 +174,6 @@ class Navigator {
   NavigatorCounters counters_;
   // The filter's linearization point at the stop (shared with OnlineNavigator).
   StopLinearization stop_lin_;
-  // w_ie in n at the configured latitude: the true rate at a still stop (the scale coupling).
-  Eigen::Vector3d earth_rate_ned_;
   double spin_rate_ref_radps_ = 0.0;  // spin rate the gyro-bias prior refers to (at rest)
   double cross_axis_variance_added_ = 0.0;
   RotationSurvey survey_;

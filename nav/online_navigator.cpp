@@ -97,8 +97,8 @@ OnlineNavigator::OnlineNavigator(OnlineNavigatorConfig config)
     : config_(std::move(config)),
       filter_(config_.sigma0, config_.noise),
       stop_lin_({.at_rest = config_.linearize_at_rest,
-                 .first_estimate_attitude = config_.first_estimate_attitude}),
-      earth_rate_ned_(earth_rate_ned_radps(config_.lat_rad)),
+                 .first_estimate_attitude = config_.first_estimate_attitude,
+                 .w_ie_ned_radps = earth_rate_ned_radps(config_.lat_rad)}),
       md_m_(std::numeric_limits<double>::quiet_NaN()) {
   auto require = [](bool ok, const char* field, const char* what) {
     if (!ok) {
@@ -178,8 +178,7 @@ void OnlineNavigator::propagate(const Eigen::Vector3d& dtheta, const Eigen::Vect
     } else if (encoder_end_rad) {
       encoder_j = encoder_end_rad;
     }
-    stop_lin_.accumulate(filter_, at_stop, rotating, cj, encoder_j, f_n, dtheta.z() / dt, dt / m,
-                         earth_rate_ned_);
+    stop_lin_.accumulate(filter_, at_stop, rotating, cj, encoder_j, f_n, dtheta.z() / dt, dt / m);
   }
   mech_->update(dtheta, dvel, dt);
 }

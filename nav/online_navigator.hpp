@@ -250,8 +250,6 @@ class OnlineNavigator {
   OnlineNavigatorConfig config_;
   ErrorStateFilter filter_;
   StopLinearization stop_lin_;
-  // w_ie in n at the configured latitude: the true rate at a still stop (the scale coupling).
-  Eigen::Vector3d earth_rate_ned_;
   bool first_estimate_pending_ = false;  // take the stop's first estimate after this sample
   std::optional<Mechanizer> mech_;
   EncoderReference encoder_ref_;

@@ -24,8 +24,7 @@ void StopLinearization::begin(const Eigen::Matrix3d& c_nb, double encoder_rad) {
 
 void StopLinearization::accumulate(ErrorStateFilter& filter, bool at_stop, bool rotating,
                                    const Eigen::Matrix3d& c_nb, std::optional<double> encoder_rad,
-                                   const Eigen::Vector3d& f_ned, double gyro_z, double dt,
-                                   const Eigen::Vector3d& w_ie_ned_radps) const {
+                                   const Eigen::Vector3d& f_ned, double gyro_z, double dt) const {
   // At rest without rotation the true spin-axis rate is the Earth rate's body-z component
   // (e_z^T C_bn w_ie), known as f^n = -g^n is: the scale coupling is taken there, on the same
   // attitude as the gyro-bias coupling. Under rotation the measured rate (4.9 rad/s) is the
@@ -33,10 +32,10 @@ void StopLinearization::accumulate(ErrorStateFilter& filter, bool at_stop, bool 
   const bool still = options_.at_rest && at_stop && !rotating;
   if (options_.at_rest && options_.first_estimate_attitude && at_stop && begun_) {
     const Eigen::Matrix3d c_first = c_nh_first_ * rz(encoder_rad.value_or(encoder_first_rad_));
-    const double w_z = still ? c_first.col(2).dot(w_ie_ned_radps) : gyro_z;
+    const double w_z = still ? c_first.col(2).dot(options_.w_ie_ned_radps) : gyro_z;
     filter.accumulate(rotating ? c_nb : c_first, c_first, f_ned, w_z, dt);
   } else {
-    const double w_z = still ? c_nb.col(2).dot(w_ie_ned_radps) : gyro_z;
+    const double w_z = still ? c_nb.col(2).dot(options_.w_ie_ned_radps) : gyro_z;
     filter.accumulate(c_nb, f_ned, w_z, dt);
   }
 }

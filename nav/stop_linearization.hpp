@@ -38,6 +38,9 @@ struct StopLinearizationOptions {
   bool at_rest = true;
   // ... and C_nb in the Jacobians at the stop's first estimate (needs at_rest).
   bool first_estimate_attitude = true;
+  // w_ie in n at the stop's latitude: the body's true rate at a stop without rotation, where the
+  // spin-axis scale coupling is taken (at_rest; earth_rate_ned_radps).
+  Eigen::Vector3d w_ie_ned_radps = Eigen::Vector3d::Zero();
 };
 
 class StopLinearization {
@@ -55,12 +58,10 @@ class StopLinearization {
   // One mechanization step dt into the filter's window. c_nb: the current estimate during the
   // step; f_ned: its estimated specific force; gyro_z: compensated spin-axis rate. at_stop: the
   // tool is known to be at rest now; rotating: the capsule spins about body z (R-IDA);
-  // encoder_rad: the capsule angle during the step (nullopt: the angle at begin());
-  // w_ie_ned_radps: w_ie in n, the body's true rate at a stop without rotation.
+  // encoder_rad: the capsule angle during the step (nullopt: the angle at begin()).
   void accumulate(ErrorStateFilter& filter, bool at_stop, bool rotating,
                   const Eigen::Matrix3d& c_nb, std::optional<double> encoder_rad,
-                  const Eigen::Vector3d& f_ned, double gyro_z, double dt,
-                  const Eigen::Vector3d& w_ie_ned_radps) const;
+                  const Eigen::Vector3d& f_ned, double gyro_z, double dt) const;
   // Covariance prediction over the accumulated window at the navigation state s.
   void predict(ErrorStateFilter& filter, bool at_stop, const NavState& s) const;
 

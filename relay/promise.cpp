@@ -22,6 +22,26 @@ bool addressed_to(std::span<const std::uint8_t> psdu, std::uint16_t address) {
   return dst == address || dst == kBroadcast;
 }
 
+// What its inputs release (not DigiMesh): the earliest end of a data frame a neighbour can
+// address to it, up from below or down from above, and the soonest data frame each releases
+// (a forwarding delay after it; an ACK ending its own frame in the MAC may release one sooner).
+struct Released {
+  TimeNs end_up, end_down, data_up, data_down;
+};
+Released released_by(const PromiseShape& s, const PromiseInputs& in) {
+  Released r;
+  r.end_up = saturating_add(in.uplink_in_ns, s.min_data_ns);
+  r.end_down = saturating_add(in.downlink_in_ns, s.min_data_ns);
+  r.data_up = saturating_add(r.end_up, s.forward_ns);
+  r.data_down = saturating_add(r.end_down, s.forward_ns);
+  if (s.in_flight) {
+    const TimeNs after_ack = saturating_add(in.any_in_ns, kAfterAck_ns);
+    r.data_up = std::min(r.data_up, after_ack);
+    r.data_down = std::min(r.data_down, after_ack);
+  }
+  return r;
+}
+
 }  // namespace
 
 Promise promise_of(const PromiseShape& s, const PromiseInputs& in) {
@@ -31,20 +51,14 @@ Promise promise_of(const PromiseShape& s, const PromiseInputs& in) {
     if (s.in_flight) bound = std::min(bound, saturating_add(in.any_in_ns, kAfterAck_ns));
     return Promise{bound, bound, bound};
   }
-  // The earliest end of a data frame a neighbour can address to it, up from below or down
-  // from above: its ACK follows a turnaround later, what it forwards a forwarding delay later.
-  const TimeNs end_up = saturating_add(in.uplink_in_ns, s.min_data_ns);
-  const TimeNs end_down = saturating_add(in.downlink_in_ns, s.min_data_ns);
+  // A data frame addressed to it: its ACK follows a turnaround after the frame's end, what it
+  // forwards a forwarding delay after it.
+  const Released r = released_by(s, in);
   Promise p;
-  p.uplink_ns = std::min(s.own.uplink_ns, saturating_add(end_up, s.forward_ns));
-  p.downlink_ns = std::min(s.own.downlink_ns, saturating_add(end_down, s.forward_ns));
-  if (s.in_flight) {
-    const TimeNs after_ack = saturating_add(in.any_in_ns, kAfterAck_ns);
-    p.uplink_ns = std::min(p.uplink_ns, after_ack);
-    p.downlink_ns = std::min(p.downlink_ns, after_ack);
-  }
-  const TimeNs ack = std::min({s.own.any_ns, saturating_add(end_up, kReactionLookahead_ns),
-                               saturating_add(end_down, kReactionLookahead_ns)});
+  p.uplink_ns = std::min(s.own.uplink_ns, r.data_up);
+  p.downlink_ns = std::min(s.own.downlink_ns, r.data_down);
+  const TimeNs ack = std::min({s.own.any_ns, saturating_add(r.end_up, kReactionLookahead_ns),
+                               saturating_add(r.end_down, kReactionLookahead_ns)});
   p.any_ns = std::min({p.uplink_ns, p.downlink_ns, ack});
   return p;
 }
@@ -63,15 +77,11 @@ Promise reaction_to(const PromiseShape& s, TimeNs end_ns, std::span<const std::u
 Promise others_of(const PromiseShape& s, const PromiseInputs& in, const Promise& promise) {
   Promise p = promise;
   if (s.digimesh) return p;
-  const TimeNs end_up = saturating_add(in.uplink_in_ns, s.min_data_ns);
-  const TimeNs end_down = saturating_add(in.downlink_in_ns, s.min_data_ns);
-  const TimeNs after_ack = s.in_flight ? saturating_add(in.any_in_ns, kAfterAck_ns) : kNeverNs;
-  const TimeNs from_up = std::min(saturating_add(end_up, s.forward_ns), after_ack);
-  const TimeNs from_down = std::min(saturating_add(end_down, s.forward_ns), after_ack);
+  const Released r = released_by(s, in);
   if (s.uplink_hop >= 0)
-    p.uplink_ns = std::min(s.own.uplink_ns, saturating_add(from_up, s.reroute_ns));
+    p.uplink_ns = std::min(s.own.uplink_ns, saturating_add(r.data_up, s.reroute_ns));
   if (s.downlink_hop >= 0)
-    p.downlink_ns = std::min(s.own.downlink_ns, saturating_add(from_down, s.reroute_ns));
+    p.downlink_ns = std::min(s.own.downlink_ns, saturating_add(r.data_down, s.reroute_ns));
   return p;
 }
 

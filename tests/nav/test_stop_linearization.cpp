@@ -52,7 +52,7 @@ struct Column {
 };
 Column scale_column_after_one_epoch(bool rotating, double rate_radps, double noise_radps) {
   ErrorStateFilter f = scale_only_filter();
-  StopLinearization lin;
+  StopLinearization lin({.w_ie_ned_radps = wgs84_earth_rate_ned()});
   const Eigen::Matrix3d c = inclined_attitude();
   lin.begin(c, 0.0);
   std::mt19937_64 rng(7);
@@ -63,8 +63,7 @@ Column scale_column_after_one_epoch(bool rotating, double rate_radps, double noi
     // No encoder: the gyro couplings use the first estimate's angle (the attitude stays).
     const double measured = rate_radps + noise_radps * n(rng);
     out.mean_measured_radps += measured / kSamples;
-    lin.accumulate(f, true, rotating, c, std::nullopt, f_ned, measured, kDt_s,
-                   wgs84_earth_rate_ned());
+    lin.accumulate(f, true, rotating, c, std::nullopt, f_ned, measured, kDt_s);
   }
   NavState s;
   s.lat_rad = kLat_rad;
