@@ -6,6 +6,7 @@
 // interference. The navigator's alignment budget (nav/alignment_covariance.hpp) claims these.
 #pragma once
 
+#include <cstdint>
 #include <random>
 
 #include "nav/magnetic_survey.hpp"
@@ -16,6 +17,10 @@ namespace ridanet::nav {
 // Raw x/y hard iron of the capsule electronics, 1 sigma: assumed (no source gives one); it
 // cancels under rotation.
 inline constexpr double kRawHardIron_ut = 2.0;
+
+// The seed stream (derive_seed's second argument) the magnetometer's draws come from, the same
+// in the Monte Carlo and the capsule service so that one seed gives one tool.
+inline constexpr std::uint64_t kMagnetometerSeedStream = 0x3A6;
 
 // Draws into `params` (hard iron, soft iron, axial interference; noise untouched) from `n` over
 // `rng`: the hard iron (x/y at `hard_iron_xy_ut`, z at the ISCWSA bias), the three scale

@@ -238,7 +238,7 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
       const bool with_mag = mc.magnetometer_heading && method == AidingMethod::kRida;
       if (with_mag) {
         MagnetometerConfig& mag = *sim.magnetometer;
-        std::mt19937_64 mag_rng(derive_seed(seed, 0x3A6));
+        std::mt19937_64 mag_rng(derive_seed(seed, kMagnetometerSeedStream));
         std::normal_distribution<double> mag_n;  // own distribution: keeps the heading draws paired
         // The capsule's magnetometer: raw hard iron and the ISCWSA residuals
         // (nav/magnetometer_residuals.hpp).

@@ -165,7 +165,7 @@ bha::CapsuleEngineConfig engine_config(const Options& o, const relay::PacketForm
   // A calibrated tool's residuals, which the navigator's alignment budget claims
   // (nav/magnetometer_residuals.hpp); "none": a perfect magnetometer but for its noise.
   if (o.magnetometer_residuals == "iscwsa") {
-    std::mt19937_64 rng(nav::derive_seed(o.seed, 0x3A6));
+    std::mt19937_64 rng(nav::derive_seed(o.seed, nav::kMagnetometerSeedStream));
     std::normal_distribution<double> n;
     const nav::SurveySensorSigma iscwsa;
     nav::draw_magnetometer_residuals(mag.params, iscwsa, iscwsa.bias_ut, rng, n);
