@@ -70,10 +70,12 @@ class Logs:
             for line in whole:
                 self.lines.append((now, os.path.basename(path), line))
 
-    def first(self, pattern, after, pred=lambda m: True):
+    def first(self, pattern, after, pred=lambda m: True, before=None):
         for t, _, line in self.lines:
             if t < after:
                 continue
+            if before is not None and t >= before:
+                return None
             m = pattern.search(line)
             if m and pred(m):
                 return t, m
@@ -136,21 +138,24 @@ class Restarts:
                         c.wait()
 
 
-def fault_figures(logs, victim, t_fault, t_back=None):
-    """Detection, reroute and (after t_back) rejoin of one fault of station `victim`."""
+def fault_figures(logs, victim, t_fault, t_back=None, t_next=None):
+    """Detection, reroute and (after t_back) rejoin of one fault of station `victim`, each
+    looked for before `t_next`, the victim's next fault: a line after it is that fault's (a
+    storm kills the same relay again, and a kill whose restart is back before any neighbour
+    counts it gone has no loss line of its own; it is "none seen", not the next kill's)."""
     f = {"victim": victim}
-    d = logs.first(NOT_ALIVE, t_fault, lambda m: int(m.group(2)) == victim)
+    d = logs.first(NOT_ALIVE, t_fault, lambda m: int(m.group(2)) == victim, t_next)
     f["detect_s"] = round(d[0] - t_fault, 3) if d else None
     f["detected_by"] = int(d[1].group(1)) if d else None
     r = logs.first(ROUTE, t_fault,
-                   lambda m: m.group(2) == "uplink" and int(m.group(4)) == victim)
+                   lambda m: m.group(2) == "uplink" and int(m.group(4)) == victim, t_next)
     f["reroute_s"] = round(r[0] - t_fault, 3) if r else None
     f["rerouted"] = f"{r[1].group(1)}: {r[1].group(4)} -> {r[1].group(5)}" if r else None
     if t_back is not None:
-        a = logs.first(ALIVE_AGAIN, t_back, lambda m: int(m.group(2)) == victim)
+        a = logs.first(ALIVE_AGAIN, t_back, lambda m: int(m.group(2)) == victim, t_next)
         f["rejoin_s"] = round(a[0] - t_back, 3) if a else None
         b = logs.first(ROUTE, t_back,
-                       lambda m: m.group(2) == "uplink" and int(m.group(5)) == victim)
+                       lambda m: m.group(2) == "uplink" and int(m.group(5)) == victim, t_next)
         f["route_back_s"] = round(b[0] - t_back, 3) if b else None
     return f
 
@@ -290,9 +295,11 @@ def run_case(a):
         if a.case == "net":
             tc_off()
     logs.poll()
-    for f in result["faults"]:
+    for i, f in enumerate(result["faults"]):
         if isinstance(f["victim"], int):
-            f.update(fault_figures(logs, f["victim"], f["t0"], f.get("t_back")))
+            t_next = next((g["t0"] for g in result["faults"][i + 1:] if g["victim"] == f["victim"]),
+                          None)
+            f.update(fault_figures(logs, f["victim"], f["t0"], f.get("t_back"), t_next))
         if "t_back" in f:
             # What the stations made of it: liveliness losses and route changes in the window.
             win = [(t, l) for t, _, l in logs.lines if f["t0"] <= t <= f["t_back"] + 3.0]
