@@ -8,7 +8,7 @@ endif()
 # ridanet-relay: the relay-station participants (thin wiring of relay/station.hpp to the bus).
 add_library(ridanet_station_host STATIC station_host.cpp station_air.cpp control_packets.cpp
             synthetic_load.cpp bha_bridge.cpp surface_bridge.cpp station_discovery.cpp
-            neighbour_liveliness.cpp)
+            neighbour_liveliness.cpp payload_description.cpp)
 target_include_directories(ridanet_station_host PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ridanet_station_host PUBLIC ridanet_bus ridanet_kit ridanet_bha ridanet_relay
                       ridanet_wire_stats fmt::fmt PRIVATE ridanet_warnings)

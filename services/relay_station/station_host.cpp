@@ -15,6 +15,7 @@
 #include "services/kit/model_clock.hpp"
 #include "services/kit/run_follower.hpp"
 #include "services/relay_station/doorbell.hpp"
+#include "services/relay_station/payload_description.hpp"
 #include "services/relay_station/role_app.hpp"
 #include "services/relay_station/station_air.hpp"
 #include "services/relay_station/station_discovery.hpp"
@@ -98,8 +99,10 @@ struct StationHost::Impl {
                    e.direction == relay::Direction::uplink ? "uplink" : "downlink",
                    static_cast<double>(e.at_ns) * 1e-9, e.route.from_index, e.route.to_index);
       } else if (e.kind == relay::StationEventKind::drop) {
-        fmt::print(stderr, "station {}: dropped a payload at {:.3f} s: {}\n", cfg.index,
-                   static_cast<double>(e.at_ns) * 1e-9, relay::drop_reason_name(e.reason));
+        // The reason stays the line's last word (deploy/bench/scale.sh counts by it).
+        fmt::print(stderr, "station {}: dropped a payload ({}) at {:.3f} s: {}\n", cfg.index,
+                   describe_payload(e.direction, e.payload), static_cast<double>(e.at_ns) * 1e-9,
+                   relay::drop_reason_name(e.reason));
       }
     }
     // The model time its numbers are as of: what it has decided (its end once finished).

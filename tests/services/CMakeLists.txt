@@ -62,3 +62,12 @@ target_link_libraries(services_test_control_packets PRIVATE ridanet_station_host
 set_target_properties(services_test_control_packets PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                                ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(services_test_control_packets PROPERTIES LABELS "services")
+
+# The relay's words for a dropped payload.
+add_executable(services_test_payload_description test_payload_description.cpp)
+target_include_directories(services_test_payload_description PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(services_test_payload_description PRIVATE ridanet_station_host GTest::gtest
+                      GTest::gtest_main ridanet_warnings)
+set_target_properties(services_test_payload_description PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                                   ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(services_test_payload_description PROPERTIES LABELS "services")
