@@ -4,7 +4,9 @@
 // copies arrive.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "bha/command_auth.hpp"
 #include "bha/command_retry.hpp"
@@ -46,8 +48,15 @@ MotorStatus status_after(CommandVerifier& v, const MotorCommand& c) {
 
 }  // namespace
 
+// The fixed schedule (no random stretch), so that the times below are exact.
+CommandRetryParams fixed() {
+  CommandRetryParams p;
+  p.random_factor = 1.0;
+  return p;
+}
+
 TEST(CommandRetry, ALostCommandIsSentAgainUntilTheMotorAcceptsItAndRunsOnce) {
-  CommandRetry retry;
+  CommandRetry retry(fixed());
   CommandVerifier motor(key(), 1);
   const auto c = rida(12000);
   retry.sent(c, 0, 60 * kS);  // the first copy is lost on the downlink
@@ -75,7 +84,7 @@ TEST(CommandRetry, ALostCommandIsSentAgainUntilTheMotorAcceptsItAndRunsOnce) {
 }
 
 TEST(CommandRetry, BacksOffAndGivesUpAtTheDeadline) {
-  CommandRetry retry;
+  CommandRetry retry(fixed());
   retry.sent(rida(5), 0, 40 * kS);
   std::vector<std::int64_t> at;
   for (std::int64_t t = 0; t <= 100 * kS; t += kS / 10)
@@ -102,4 +111,54 @@ TEST(CommandRetry, ARejectionStopsTheResendsAndOtherCommandsStatusesAreIgnored) 
   EXPECT_EQ(retry.on_status(other), CommandRetry::Outcome::pending);
   EXPECT_EQ(retry.on_status(status_after(motor, c)), CommandRetry::Outcome::rejected);
   EXPECT_FALSE(retry.due(10 * kS).has_value());
+}
+
+namespace {
+
+// When copies of command `id`, first sent at `t0_ns`, are due over `span_ns` (polled every ms).
+std::vector<std::int64_t> schedule(std::uint32_t id, std::int64_t t0_ns, std::int64_t span_ns,
+                                   CommandRetryParams p = {}) {
+  CommandRetry retry(p);
+  retry.sent(rida(id), t0_ns, t0_ns + span_ns);
+  std::vector<std::int64_t> at;
+  for (std::int64_t t = t0_ns; t < t0_ns + span_ns; t += kS / 1000)
+    if (retry.due(t)) at.push_back(t);
+  return at;
+}
+
+}  // namespace
+
+TEST(CommandRetry, EachWaitIsStretchedByCoapsRandomFactorAndARunReplays) {
+  // RFC 7252 4.8: ACK_RANDOM_FACTOR 1.5 on a 2 s ACK_TIMEOUT, doubling; here every wait.
+  for (std::uint32_t id = 1; id <= 50; ++id) {
+    const auto at = schedule(id, 0, 40 * kS);
+    ASSERT_GE(at.size(), 3u) << "command " << id;
+    std::int64_t prev = 0, w = 2 * kS;
+    for (const auto t : at) {
+      EXPECT_GE(t - prev, w) << "command " << id << ": a wait shorter than its base";
+      EXPECT_LE(t - prev, w + w / 2 + kS / 1000) << "command " << id << ": beyond 1.5 times";
+      prev = t;
+      w = std::min<std::int64_t>(2 * w, 16 * kS);
+    }
+    EXPECT_EQ(at, schedule(id, 0, 40 * kS)) << "the same command must repeat its schedule";
+  }
+  EXPECT_NE(schedule(1, 0, 40 * kS), schedule(2, 0, 40 * kS));
+}
+
+TEST(CommandRetry, CopiesDoNotKeepThePhaseOfAPeriodicOutage) {
+  // The Fast DDS storm of BENCHMARKS.md section 10: a relay killed every 2 s, each kill taking
+  // what is sent in the next 150 ms. A command first sent 30 ms after a kill: on the fixed
+  // schedule every copy (2, 6, 14, 30 s later) lands 30 ms after a kill too.
+  const auto lost = [](std::int64_t t) { return t % (2 * kS) < 150'000'000; };
+  const std::int64_t t0 = 40 * kS + 30'000'000;
+  const auto fixed_at = schedule(4031, t0, 31 * kS, fixed());
+  ASSERT_EQ(fixed_at.size(), 4u);
+  for (const auto t : fixed_at) EXPECT_TRUE(lost(t)) << "the premise: in phase with the kills";
+  int all_lost = 0;
+  for (std::uint32_t id = 1; id <= 200; ++id) {
+    const auto at = schedule(id, t0, 31 * kS);
+    all_lost += std::all_of(at.begin(), at.end(), lost) ? 1 : 0;
+  }
+  // Each drawn copy lands in an outage with probability 0.075 or so: all of them, almost never.
+  EXPECT_LE(all_lost, 2) << all_lost << " of 200 commands lost every copy";
 }
