@@ -92,6 +92,13 @@ std::vector<BoundSocket> sockets_of_this_process() {
   return out;
 }
 
+std::vector<int> socket_fds_of_this_process() {
+  std::vector<int> out;
+  for (const auto& [inode, fd] : socket_inodes()) out.push_back(fd);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 std::string interface_name_for(const std::string& ipv4) {
   in_addr want{};
   if (inet_pton(AF_INET, ipv4.c_str(), &want) != 1) return {};

@@ -22,6 +22,11 @@ struct BoundSocket {
 // Every UDP/TCP socket owned by this process (matched by inode through /proc/self/fd).
 std::vector<BoundSocket> sockets_of_this_process();
 
+// The descriptors of this process that are sockets (/proc/self/fd only, ascending): cheap, unlike
+// sockets_of_this_process(), whose /proc/net/tcp read walks the kernel's whole TCP hash table
+// (measured: 3 % of a 400-station start-up's samples in established_get_first).
+std::vector<int> socket_fds_of_this_process();
+
 // The name of the interface that holds this IPv4 address ("lo" for 127.0.0.1); empty if none.
 std::string interface_name_for(const std::string& ipv4);
 

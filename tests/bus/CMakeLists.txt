@@ -13,7 +13,7 @@ ridanet_add_test(bus_test_network_profile SOURCES test_network_profile.cpp
 ridanet_add_test(bus_test_discovery_scope SOURCES test_discovery_scope.cpp LIBS ridanet_bus
                  LABELS bus)
 
-foreach(stem test_round_trip test_cross_vendor test_qos_events test_security)
+foreach(stem test_round_trip test_cross_vendor test_qos_events test_security test_bind_report)
   add_executable(bus_${stem} ${stem}.cpp)
   target_include_directories(bus_${stem} PRIVATE ${CMAKE_SOURCE_DIR})
   target_compile_definitions(bus_${stem} PRIVATE RIDANET_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

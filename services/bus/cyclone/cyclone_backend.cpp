@@ -98,13 +98,14 @@ class CycloneParticipant final : public detail::ParticipantImpl {
           profile.interface_address, profile.name));
     static std::mutex creation_mu;
     std::lock_guard lk(creation_mu);
-    std::vector<int> known;
-    for (const auto& s : sockets_of_this_process()) known.push_back(s.fd);
+    const std::vector<int> known = socket_fds_of_this_process();
     ensure_domain(domain_id, profile, scope);
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
     // Cyclone binds its receive sockets to INADDR_ANY whatever the configuration says; tie
-    // them to the profile's interface so nothing from another interface reaches them.
-    if (participant_ >= 0) {
+    // them to the profile's interface so nothing from another interface reaches them. Only a
+    // participant that opened sockets has any to tie: a further participant of a domain this
+    // process already has opens none, and reading the kernel's tables for it is what cost.
+    if (participant_ >= 0 && socket_fds_of_this_process() != known) {
       try {
         tie_new_wildcard_sockets(known, device);
       } catch (const std::exception& e) {
