@@ -621,8 +621,11 @@ double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessG
   std::size_t shown = SIZE_MAX;
   while (!interrupted) {
     const auto k = ready_count();
-    if (k != shown && !o.quiet) {
-      fmt::print(stderr, "  matched {}/{} stations\n", k, n);
+    if (k != shown) {
+      // `shown` is also what the wait below compares with: set it quiet or not (with --quiet
+      // it stayed SIZE_MAX, so the wait returned at once and this loop spun a core until all
+      // matched: 24 % of the launcher's samples in a 400-station start-up, BENCHMARKS.md 2).
+      if (!o.quiet) fmt::print(stderr, "  matched {}/{} stations\n", k, n);
       shown = k;
     }
     if (k == n) return duration<double>(steady_clock::now() - t_launch).count();
