@@ -45,10 +45,14 @@ NeesBand nees_band_95(int runs, int dof) {
 
 std::string_view state_name(int i) {
   static constexpr std::array<std::string_view, kStateCount> kNames = {
-      "vel_n",         "vel_e",         "vel_d",        "att_n",          "att_e",
-      "att_d",         "accel_bias_x",  "accel_bias_y", "accel_bias_z",   "gyro_bias_x",
-      "gyro_bias_y",   "gyro_bias_z",   "gyro_scale_z", "spin_reference", "accel_drift_x",
-      "accel_drift_y", "accel_drift_z", "gyro_drift_x", "gyro_drift_y",   "gyro_drift_z"};
+      "vel_n",           "vel_e",          "vel_d",
+      "att_n",           "att_e",          "att_d",
+      "accel_bias_x",    "accel_bias_y",   "accel_bias_z",
+      "gyro_bias_x",     "gyro_bias_y",    "gyro_bias_z",
+      "gyro_scale_z",    "spin_reference", "accel_drift_x",
+      "accel_drift_y",   "accel_drift_z",  "gyro_drift_x",
+      "gyro_drift_y",    "gyro_drift_z",   "reference_tilt_x",
+      "reference_tilt_y"};
   return i >= 0 && i < kStateCount ? kNames[static_cast<std::size_t>(i)] : "?";
 }
 

@@ -15,7 +15,8 @@ void feed_back_error_state(ErrorStateFilter& filter, NavState& s, SensorCorrecti
   c.gyro_scale_z += x(kGyroScaleZ);
   c.accel_drift_mps2 += x.segment<3>(kAccelDrift);
   c.gyro_drift_radps += x.segment<3>(kGyroDrift);
-  if (encoder_ref.established()) encoder_ref.correct(x(kSpinReference));
+  if (encoder_ref.established())
+    encoder_ref.correct(x.segment<2>(kReferenceTilt), x(kSpinReference));
   filter.reset_error_state();
 }
 

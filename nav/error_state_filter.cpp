@@ -82,6 +82,8 @@ ErrorStateFilter::ErrorStateFilter(const InitialSigma& s, const FilterNoise& noi
   set(kGyroScaleZ, s.gyro_scale_z);
   // The encoder reference is tied to the attitude when the navigator first sets it.
   set(kSpinReference, 0.0);
+  set(kReferenceTilt + 0, 0.0);
+  set(kReferenceTilt + 1, 0.0);
   // The drifts are stationary processes: their prior is their stationary sigma.
   for (int k = 0; k < 3; ++k) {
     set(kGyroDrift + k, noise.has_gyro_drift() ? noise.gyro_drift_sigma_radps : 0.0);

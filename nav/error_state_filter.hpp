@@ -7,7 +7,7 @@
 //   eps'  = -[w_in x] eps + C_nb (db_g + dd_g + e_z w_z ds_z)          + w_g
 //   db'   = -db / tau + w_b + w_rw (first-order Gauss-Markov, tau <= 0: none; plus random walk)
 //   dd'   = -dd / tau_d + w_d   (drift states; discretised exactly, nav/gauss_markov.hpp)
-//   ds_z' = 0,  spin-ref' = 0
+//   ds_z' = 0,  spin-ref' = 0,  ref-tilt' = 0
 // The mechanization runs at the IMU rate; the covariance is propagated at a lower rate (as real
 // INS do) from the window averages of C_nb, f^n and C_nb e_z w_z: Phi = I + F T + (F T)^2 / 2.
 //

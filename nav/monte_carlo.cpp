@@ -8,6 +8,7 @@
 
 #include "nav/attitude.hpp"
 #include "nav/earth.hpp"
+#include "nav/encoder_model.hpp"
 #include "nav/imu_simulator.hpp"
 #include "nav/magnetometer_residuals.hpp"
 #include "nav/thesis_replica.hpp"
@@ -134,6 +135,10 @@ double combine_with_prior_rad(double bound, double prior) {
 }
 
 namespace {
+
+// Seed stream of the diagnostic white encoder reading (MonteCarloConfig::EncoderReading): its
+// own, so the other draws stay paired with the truncating runs.
+constexpr std::uint64_t kEncoderReadingSeedStream = 0xE7C;
 
 // The sensor error each bias state stands for at this instant: turn-on bias, the Gauss-Markov
 // drift where the filter models it as a bias (tau >= kFoldCorrelationTime_s; shorter drifts
@@ -271,6 +276,12 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
           return Eigen::Vector3d(zupt_n(zupt_rng), zupt_n(zupt_rng), zupt_n(zupt_rng));
         };
       }
+      cfg.track_reference_tilt = mc.track_reference_tilt;
+      const bool white_reading = method == AidingMethod::kRida &&
+                                 mc.encoder_reading == MonteCarloConfig::EncoderReading::kWhite;
+      std::mt19937_64 reading_rng(derive_seed(seed, kEncoderReadingSeedStream));
+      std::uniform_real_distribution<double> reading_n(-0.5, 0.5);
+      const double count_rad = 2.0 * kPi / kEncoderCountsPerRev;
       Navigator nav(cfg);
       ImuSimulator simulator(sim);
       std::optional<ThesisReplica> thesis;
@@ -324,9 +335,13 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
           const Eigen::Quaterniond q_h_true =
               truth.q_nb *
               Eigen::Quaterniond(Eigen::AngleAxisd(-truth.angle_rad, Eigen::Vector3d::UnitZ()));
-          const Eigen::Vector3d u = nav.encoder_reference().spin_axis_ned();
-          r.e(kSpinReference) = u.dot(
-              rotvec_from_quat(nav.encoder_reference().reference_q_nh() * q_h_true.conjugate()));
+          // The reference's error in the axes its states are taken along.
+          const Eigen::Vector3d e_ref =
+              nav.encoder_reference().reference_axes_ned().transpose() *
+              rotvec_from_quat(nav.encoder_reference().reference_q_nh() * q_h_true.conjugate());
+          r.e(kReferenceTilt) = e_ref.x();
+          r.e(kReferenceTilt + 1) = e_ref.y();
+          r.e(kSpinReference) = e_ref.z();
         }
         r.x = nav.filter().x();
         r.p = nav.filter().p();
@@ -336,7 +351,11 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
         const std::size_t index = simulator.next_index();
         const ImuSimulationStep step = simulator.next();
         epoch = false;
-        nav.push(step.measurement, step.encoder.angle_rad);
+        if (white_reading) {
+          nav.push(step.measurement, step.truth.angle_rad + count_rad * reading_n(reading_rng));
+        } else {
+          nav.push(step.measurement, step.encoder.angle_rad);
+        }
         if (epoch) scored = score(step.truth);
         // Epoch 1 is the alignment's own; epoch 2 the stop's first propagated one.
         if (epoch && epochs == 2) s_start = scored;

@@ -79,6 +79,16 @@ struct MonteCarloConfig {
   // error state (docs/nav-results.md). Off by default until a calibrated residual with a source
   // replaces the 1 % for both sides.
   bool scale_from_prior = false;
+  // The filter carries the encoder reference's tilt error (NavigatorConfig::
+  // track_reference_tilt). Off by default (docs/nav-results.md, branch reftilt).
+  bool track_reference_tilt = false;
+  // The R-IDA stop's encoder reading. kTruncating: the thesis encoder (nav/encoder_model.hpp,
+  // 5000 counts/rev, floor), whose error under the constant spin repeats every 8 epochs and
+  // has no power at the spin frequency. kWhite (a diagnostic, not a sensor): the true angle
+  // plus an independent uniform error of one count per sample, the white error of the same
+  // variance (count^2 / 12) that the filter's R assumes.
+  enum class EncoderReading { kTruncating, kWhite };
+  EncoderReading encoder_reading = EncoderReading::kTruncating;
   // R-IDA + magnetometer survey (ZUPT stays gyro-only: at rest the hard iron cannot be told
   // from the field). The true field is the lab field of thesis_experiment_config; the
   // navigator's reference is the truth plus an error drawn from the model's uncertainty.

@@ -54,6 +54,7 @@ AidingMethod aiding_method_from_string(std::string_view s) {
 Navigator::Navigator(NavigatorConfig config)
     : config_(std::move(config)),
       filter_(config_.sigma0, config_.noise),
+      encoder_ref_(config_.track_reference_tilt),
       stop_lin_({.at_rest = config_.linearize_at_rest,
                  .first_estimate_attitude = config_.first_estimate_attitude,
                  .w_ie_ned_radps = earth_rate_ned_radps(config_.lat_rad)}) {

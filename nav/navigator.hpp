@@ -66,6 +66,9 @@ struct NavigatorConfig {
   // over-conservative by construction (posterior NEES ~ R / (P + R) < 1 for any R > 0). Called
   // at each ZUPT, it returns the tool's residual velocity (NED, m/s) that the "zero" misses.
   std::function<Eigen::Vector3d()> zupt_residual_velocity;
+  // Carry the encoder reference's tilt error as filter states (EncoderReference, kReferenceTilt).
+  // Off: the thesis' reference error about the spin axis alone (docs/nav-results.md, reftilt).
+  bool track_reference_tilt = false;
   // Encoder quantisation, one count / sqrt(12) (nav/encoder_model.hpp: 5000 counts/rev).
   double encoder_sigma_rad = 2.0 * kPi / kEncoderCountsPerRev / 3.4641016151377544;
   // Chi-square gates at 99.99 % (Wilson-Hilferty-free exact table values: 3 dof 21.108,

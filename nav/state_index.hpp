@@ -8,6 +8,8 @@
 //   spin ref     error of the encoder-referenced housing attitude about the spin axis, rad
 //   accel drift  residual first-order Gauss-Markov drift of the accelerometers, body, m/s^2
 //   gyro drift   residual first-order Gauss-Markov drift of the gyros, body, rad/s
+//   ref tilt     error of the encoder-referenced housing attitude about the reference housing's
+//                x and y axes (its spin axis' tilt), rad
 // The first 12 are the thesis' states (section 3.1.5, eq. 3.5). Single-axis rotation about body z
 // modulates the x/y sensor errors but not the z ones, so the spin-axis scale factor and the
 // encoder reference are added; they make the encoder observe the z gyro's bias and scale.
@@ -16,6 +18,13 @@
 // drifts, thesis App. C): a white density cannot stand for a drift whose correlation time is
 // that of the aiding (docs/nav-results.md). A unit without such drifts leaves them at zero
 // variance, where they are inert.
+// The reference's tilt completes its error (with spin ref, the three components of the
+// reference's rotation error in the housing axes it was set in). The reference inherits the
+// levelling's tilt error (b_a / g: 16 mrad for a 16 mg bias); the ZUPTs of the spinning stop
+// then learn the body's tilt, and through the correlation set at establishment the reference's,
+// so that the axis the encoder residual is projected on follows. Without it the residual's
+// lever on the body's rotating tilt error is that 16 mrad tilt, which the first-order model
+// takes at twice its true size (docs/nav-results.md, branches spinsign and reftilt).
 #pragma once
 
 #include <Eigen/Core>
@@ -31,7 +40,8 @@ enum StateIndex : int {
   kSpinReference = 13,
   kAccelDrift = 14,
   kGyroDrift = 17,
-  kStateCount = 20,
+  kReferenceTilt = 20,
+  kStateCount = 22,
 };
 
 using StateVector = Eigen::Matrix<double, kStateCount, 1>;

@@ -71,6 +71,8 @@ struct NavArgs {
   bool current_attitude_jacobian = false;
   bool still_stop = false;
   bool scale_from_prior = false;
+  bool track_reference_tilt = false;
+  std::string encoder_reading = "truncating";
   double table_roll_deg = 0.0;
   double table_pitch_deg = 0.0;
 };
@@ -176,6 +178,14 @@ void run_monte_carlo(const NavArgs& a) {
   mc.first_estimate_attitude = !a.current_attitude_jacobian;
   mc.zupt_residual_motion = !a.still_stop;
   mc.scale_from_prior = a.scale_from_prior;
+  mc.track_reference_tilt = a.track_reference_tilt;
+  if (a.encoder_reading == "truncating") {
+    mc.encoder_reading = nav::MonteCarloConfig::EncoderReading::kTruncating;
+  } else if (a.encoder_reading == "white") {
+    mc.encoder_reading = nav::MonteCarloConfig::EncoderReading::kWhite;
+  } else {
+    bad_input("--encoder-reading '" + a.encoder_reading + "': use truncating or white");
+  }
   if (!(std::abs(a.table_roll_deg) < 90.0) || !(std::abs(a.table_pitch_deg) < 90.0)) {
     bad_input("--table-roll-deg / --table-pitch-deg must be within (-90, 90)");
   }
@@ -201,6 +211,8 @@ void run_monte_carlo(const NavArgs& a) {
     j["zupt_residual_motion"] = mc.zupt_residual_motion;
     j["zupt_sigma_mps"] = mc.zupt_sigma_mps;
     j["gyro_scale_truth"] = mc.scale_from_prior ? "from_prior" : "preset";
+    j["reference_tilt"] = mc.track_reference_tilt ? "tracked" : "untracked";
+    j["encoder_reading"] = a.encoder_reading;
     j["experiment"] = {{"azimuth_deg", mc.azimuth_deg},
                        {"table_roll_deg", mc.table_roll_deg},
                        {"table_pitch_deg", mc.table_pitch_deg},
@@ -633,6 +645,12 @@ void add_nav_command(CLI::App& app) {
   cmd->add_flag("--scale-from-prior", args->scale_from_prior,
                 "Monte Carlo: where the preset gives no gyro scale spread, draw the unit's scale "
                 "from the filter's 1 % prior instead of 0");
+  cmd->add_flag("--track-reference-tilt", args->track_reference_tilt,
+                "Monte Carlo: the filter carries the encoder reference's tilt error as two states");
+  cmd->add_option("--encoder-reading", args->encoder_reading,
+                  "Monte Carlo: R-IDA encoder reading, truncating (the thesis encoder) or white "
+                  "(diagnostic: true angle + uniform one-count error per sample)")
+      ->capture_default_str();
   cmd->callback([args] {
     if (!(args->update_interval_s > 0.0)) bad_input("--update-interval-s must be > 0");
     if (args->monte_carlo) {
