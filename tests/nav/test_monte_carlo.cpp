@@ -144,9 +144,9 @@ struct OpenState {
   const char* reason;
 };
 
-void expect_every_state_in_band(const char* imu, int runs, std::uint64_t seed,
-                                std::initializer_list<OpenState> open,
-                                const std::function<void(MonteCarloConfig&)>& change = {}) {
+MonteCarloResult expect_every_state_in_band(
+    const char* imu, int runs, std::uint64_t seed, std::initializer_list<OpenState> open,
+    const std::function<void(MonteCarloConfig&)>& change = {}) {
   MonteCarloConfig c;
   c.preset = imu_preset_by_name(imu);
   c.runs = runs;
@@ -174,7 +174,8 @@ void expect_every_state_in_band(const char* imu, int runs, std::uint64_t seed,
   }
   for (const auto& [m, s] :
        {std::pair{AidingMethod::kRida, &r.rida}, {AidingMethod::kZupt, &r.zupt}}) {
-    ASSERT_EQ(s->nees.runs(), runs);
+    EXPECT_EQ(s->nees.runs(), runs);
+    if (s->nees.runs() != runs) return r;
     for (int i = 0; i < kStateCount; ++i) {
       if (!s->nees.used(i) || is_open(m, i)) continue;
       EXPECT_TRUE(band.contains(s->nees.mean(i)))
@@ -183,6 +184,7 @@ void expect_every_state_in_band(const char* imu, int runs, std::uint64_t seed,
           << " states)";
     }
   }
+  return r;
 }
 
 constexpr const char* kGyroScaleUnobservable =
@@ -468,4 +470,59 @@ TEST(MonteCarlo, SpinSenseSetsTheXyGyroBiasTheStopStartsWith) {
   // And the end follows the start (x: +/- 1.55 / 0.66 at the start).
   EXPECT_GT(by_sense[1.0].rida.nees.mean(kGyroBias),
             1.5 * by_sense[-1.0].rida.nees.mean(kGyroBias));
+}
+
+namespace {
+// The ADIS16488A R-IDA levelling group: the tilt, and the x/y biases the rotation ties to it.
+constexpr int kLevellingGroup[] = {kAttitude,      kAttitude + 1, kAccelBias,
+                                   kAccelBias + 1, kGyroBias,     kGyroBias + 1};
+constexpr int kReadingRuns = 30;
+constexpr std::uint64_t kReadingSeed = 31;
+
+void white_reading(MonteCarloConfig& c, bool track_tilt) {
+  c.encoder_reading = MonteCarloConfig::EncoderReading::kWhite;
+  c.track_reference_tilt = track_tilt;
+}
+}  // namespace
+
+// With the encoder's error what the filter's R says (white, one count / sqrt(12)), the reference
+// tilt tracked as two states keeps every state in band -- the levelling group included, whose
+// x/y gyro bias the encoder sees through the tilt of the residual's axis (docs/nav-results.md,
+// branch reftilt: 0.82-1.14 for the group over 200 runs, seed 1).
+TEST(MonteCarlo, TrackedReferenceTiltIsConsistentWithAWhiteEncoderReading) {
+  const MonteCarloResult r = expect_every_state_in_band(
+      "adis16488a", kReadingRuns, kReadingSeed,
+      {{AidingMethod::kZupt, kGyroScaleZ, kGyroScaleUnobservable},
+       {AidingMethod::kZupt, kAccelBias + 2,
+        "vertical channel: the estimated tilt couples db_h into db_z to first order, the true "
+        "coupling is second order (0.52 over 200 runs; docs/nav-results.md item 7)"}},
+      [](MonteCarloConfig& c) { white_reading(c, true); });
+  // The group's mean, one statistic, in the single-state band (the Bonferroni band of 30 states
+  // is wide enough to pass the untracked model's 2.1 on some states).
+  double group = 0.0;
+  for (const int i : kLevellingGroup) group += r.rida.nees.mean(i) / std::size(kLevellingGroup);
+  const NeesBand band = nees_band_95(kReadingRuns);
+  RecordProperty("group_nees", std::to_string(group));
+  EXPECT_TRUE(band.contains(group))
+      << "levelling group NEES " << group << " outside [" << band.low << ", " << band.high << "]";
+}
+
+// The same runs without the tilt states: the residual's second-order term halves the lever the
+// reference's 16 mrad levelling tilt gives H = u, so the filter claims four times the x/y
+// information the encoder carries and the group is over-confident (1.8-2.6 over 200 runs).
+// Beside the tracked test this isolates the lever: only the model differs.
+TEST(MonteCarlo, UntrackedReferenceTiltOverclaimsTheLevellingGroupWithAWhiteEncoderReading) {
+  MonteCarloConfig c;
+  c.preset = imu_preset_by_name("adis16488a");
+  c.runs = kReadingRuns;
+  c.seed = kReadingSeed;
+  c.thesis_metric_runs = 0;
+  white_reading(c, false);
+  const MonteCarloResult r = run_thesis_monte_carlo(c);
+  double group = 0.0;
+  for (const int i : kLevellingGroup) group += r.rida.nees.mean(i) / std::size(kLevellingGroup);
+  const NeesBand band = nees_band_95(kReadingRuns);
+  RecordProperty("group_nees", std::to_string(group));
+  EXPECT_GT(group, band.high) << "levelling group NEES " << group << " (band " << band.low << ", "
+                              << band.high << ")";
 }
