@@ -119,6 +119,30 @@ TEST(NavCommand, MonteCarloTakesTheSpinSenseAndReportsTheStartNees) {
   EXPECT_NE(zero.err.find("--rida-rate-dps"), std::string::npos) << zero.err;
 }
 
+TEST(NavCommand, MonteCarloTracksTheReferenceTiltAndTakesTheEncoderReading) {
+  const RunResult plain = run("--monte-carlo --runs 1 --imu adis16488a --json --seed 3");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const nlohmann::json p = nlohmann::json::parse(plain.out);
+  EXPECT_EQ(p["reference_tilt"], "untracked");
+  EXPECT_EQ(p["encoder_reading"], "truncating");
+  // Untracked, the tilt states are inert and not reported (nor counted in the pooled NEES).
+  EXPECT_FALSE(p["rida_per_state_nees"].contains("reference_tilt_x")) << plain.out;
+  const RunResult r =
+      run("--monte-carlo --runs 1 --imu adis16488a --json --seed 3 --track-reference-tilt "
+          "--encoder-reading white");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["reference_tilt"], "tracked");
+  EXPECT_EQ(j["encoder_reading"], "white");
+  EXPECT_TRUE(j["rida_per_state_nees"].contains("reference_tilt_x")) << r.out;
+  EXPECT_TRUE(j["rida_per_state_nees"].contains("reference_tilt_y")) << r.out;
+  EXPECT_FALSE(j["zupt_per_state_nees"].contains("reference_tilt_x")) << r.out;
+  const RunResult bad =
+      run("--monte-carlo --runs 1 --imu adis16488a --json --encoder-reading gray");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--encoder-reading"), std::string::npos) << bad.err;
+}
+
 TEST(NavCommand, MonteCarloRejectsUnknownImu) {
   const RunResult r = run("--monte-carlo --runs 1 --imu gyro9000 --json");
   EXPECT_EQ(r.exit_code, 2);
