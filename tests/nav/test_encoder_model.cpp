@@ -78,4 +78,38 @@ TEST(EncoderModel, ReverseRotationGivesNegativeRate) {
 }
 
 }  // namespace
+// Why a white R undersells the encoder under the thesis' constant spin (docs/nav-results.md,
+// branch reftilt): 281.25 deg/s at the filter's 0.1 s epochs is 390.625 counts per epoch, so
+// the truncation error repeats every 8 epochs, while the spin (the frequency an x/y gyro bias
+// shows at through a tilted reference axis) has a period of 12.8 epochs. Over their common
+// period of 64 epochs the error's Fourier component at the spin frequency is exactly zero
+// (the 8-periodic error has lines at k/8 per epoch only); a white error of the same variance,
+// count^2 / 12, would have a mean square of N count^2 / 12 there.
+TEST(EncoderModel, TruncationUnderTheThesisSpinHasNoErrorAtTheSpinFrequency) {
+  const EncoderModel e;
+  const double d = e.count_interval_rad();
+  const double w = kRidaRate_dps * kDeg;
+  const double epoch_s = 0.1;
+  EXPECT_NEAR(w * epoch_s / d, 390.625, 1e-9);
+  const int n = 64;
+  const double spin_per_epoch = w * epoch_s / (2.0 * std::numbers::pi);  // 1/12.8 turn
+  double re = 0.0, im = 0.0, power = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double theta = w * epoch_s * k + 0.3 * d;  // any start within a count
+    const double err = e.angle_from_counts(e.counts(theta)) - theta;
+    ASSERT_LE(err, 1e-12);
+    ASSERT_GT(err, -d - 1e-12);
+    const double phase = 2.0 * std::numbers::pi * spin_per_epoch * k;
+    re += err * std::cos(phase);
+    im += err * std::sin(phase);
+    power += err * err;
+  }
+  // Its variance is the white one's (8 levels equally spaced in a count: (1 - 1/64) d^2 / 12
+  // about the mean) ...
+  const double mean_sq = power / n;
+  EXPECT_GT(mean_sq, d * d / 12.0);  // plus the -d/2 mean
+  // ... but none of it is at the spin frequency (white: sqrt(n / 12) d = 2.3 d in magnitude).
+  EXPECT_LT(std::hypot(re, im), 1e-9 * d * n);
+}
+
 }  // namespace ridanet::nav
