@@ -22,9 +22,10 @@
 // reference's rotation error in the housing axes it was set in). The reference inherits the
 // levelling's tilt error (b_a / g: 16 mrad for a 16 mg bias); the ZUPTs of the spinning stop
 // then learn the body's tilt, and through the correlation set at establishment the reference's,
-// so that the axis the encoder residual is projected on follows. Without it the residual's
-// lever on the body's rotating tilt error is that 16 mrad tilt, which the first-order model
-// takes at twice its true size (docs/nav-results.md, branches spinsign and reftilt).
+// so that what is left of the reference's error -- and the residual's second-order term in it
+// -- is small. Without it the residual's lever on the body's rotating tilt error is half the
+// 16 mrad tilt H = u claims (docs/nav-results.md, branches spinsign and reftilt). Optional
+// (NavigatorConfig::track_reference_tilt); untracked, the two states stay inert at zero variance.
 #pragma once
 
 #include <Eigen/Core>
