@@ -725,19 +725,6 @@ bool ConservativeStation::awaits_handling(TimeNs need, int r) const {
   });
 }
 
-// Station r answers every published need that names it, so one naming it no earlier than
-// `need` asks all this one would (relevant_change raises no fewer terms for a later need; a
-// need it cannot answer it forwards): that neighbour names r, so r is among its present
-// neighbours and is handed its messages (radio links are reciprocal).
-bool ConservativeStation::need_covered(TimeNs need, int r) const {
-  if (r < 0) return false;
-  return std::any_of(neighbours_.begin(), neighbours_.end(), [&](const auto& kv) {
-    const NeighbourView& v = kv.second;
-    return kv.first != r && v.present && v.last.need_from == r && v.last.need_ns != kNever &&
-           v.last.need_ns >= need;
-  });
-}
-
 std::optional<PromiseMessage> ConservativeStation::take_message(bool force) {
   // Nothing new since the last call: the same message would be judged the same way.
   if (!force && published_ && generation_ == taken_generation_) return std::nullopt;
@@ -757,12 +744,12 @@ std::optional<PromiseMessage> ConservativeStation::take_message(bool force) {
   }
   // A changed need matters only to the station it names; a changed message only to a
   // neighbour that waits on this station.
-  // A changed need that goes without saying is not news (awaits_handling, need_covered); it
-  // rides on the next message that goes out for another reason.
+  // A changed need that goes without saying is not news (awaits_handling); it rides on the next
+  // message that goes out for another reason.
   const bool need_news =
       m.need_ns != kNever && m.need_from != config_.index &&
       (m.need_ns != published_->need_ns || m.need_from != published_->need_from) &&
-      !awaits_handling(m.need_ns, m.need_from) && !need_covered(m.need_ns, m.need_from);
+      !awaits_handling(m.need_ns, m.need_from);
   // What a neighbour can derive of it rising far goes out unasked (its own state moved: a
   // frame handled, a submission made, an event past): a neighbour about to decide within that
   // gap would otherwise wait for a round trip of need and answer. Both read with its own views

@@ -203,10 +203,8 @@ class ConservativeStation {
   // It has decided past the end of such a frame since its last message: it says so unasked.
   [[nodiscard]] bool handled_reaction() const;
   // A need `need` naming station r goes without saying: r will speak by itself before it can
-  // matter (r's derived promise waits on a frame it has not handled), or a neighbour has already
-  // asked r as much (a need naming r no earlier).
+  // matter (r's derived promise waits on a frame it has not handled).
   [[nodiscard]] bool awaits_handling(TimeNs need, int r) const;
-  [[nodiscard]] bool need_covered(TimeNs need, int r) const;
 
   StationConfig config_;
   Station engine_;
