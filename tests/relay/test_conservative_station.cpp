@@ -559,6 +559,38 @@ TEST(ConservativeStation, MainJobsStringSendsFewPromises) {
   }
 }
 
+// Thirty stations 30 m apart (the 100-station benchmark's spacing at CI size): each hears ~14
+// on either side, so the inputs of its neighbours beyond its range are known only as those
+// listed them (docs/station.md, "Where the 100-station needs go"). Equal to the virtual air in
+// every counter at pace max and paced. The promise-only messages are printed, and bounded
+// against a regression only (seed 5 on 2026-12-24: 14.9 per frame at pace max, 12.3 paced).
+TEST(ConservativeStation, ThirtyStationsAt30mEqualTheVirtualAir) {
+  Scenario s = default_scenario();
+  s.stations = 30;
+  s.spacing_m = 30.0;
+  const auto cfgs = derive_station_configs(s);
+  ASSERT_GE(cfgs[15].neighbours.size(), 20u) << "not the dense neighbourhood this test is about";
+  const auto sp = synthetic_stream_for(s);
+  const TimeNs d = 2'000'000'000;
+  const auto v = run_virtual(cfgs, sp, d);
+  ASSERT_GE(v.stream.delivered, 3u);
+  for (const TimeNs pace_step : {TimeNs{0}, TimeNs{100'000}}) {
+    const auto c = run_conservative(cfgs, sp, d, 5, pace_step);
+    expect_equal(v, c);
+    ASSERT_GE(c.frames, 200u);
+    const double per_frame =
+        static_cast<double>(c.promise_messages) / static_cast<double>(c.frames);
+    EXPECT_LT(per_frame, pace_step ? 14.0 : 17.0) << (pace_step ? "paced" : "pace max");
+    std::printf(
+        "30 stations at 30 m, %s: %llu frames, %llu promise-only messages (%llu need, %llu "
+        "waiter, %llu leap)\n",
+        pace_step ? "paced" : "pace max", static_cast<unsigned long long>(c.frames),
+        static_cast<unsigned long long>(c.promise_messages),
+        static_cast<unsigned long long>(c.for_need), static_cast<unsigned long long>(c.for_waiter),
+        static_cast<unsigned long long>(c.for_leap));
+  }
+}
+
 TEST(ConservativeStation, RestartedRelayJoinsWithoutBrokenPromises) {
   const Scenario s = pipe_string(5);
   restart_keeps_promises(derive_station_configs(s), synthetic_stream_for(s));
