@@ -570,7 +570,12 @@ void ConservativeStation::step(TimeNs pace_ns, StationSink& out) {
   own_need_ns_ = kNever;
   // Only once the pace has reached it: a station waiting for the wall clock asks nobody for
   // anything, so a paced string that keeps up exchanges promises only where a decision is due.
-  const TimeNs next = std::min({engine_.next_decision_ns(), due, death_at});
+  // A frame it holds that its published message leaves it a reaction to counts as a decision
+  // to come even where its engine has no event for it (a frame it does not receive): it will
+  // say once it has decided past it, so a neighbour waiting on that reaction need not ask
+  // (awaits_handling), and it asks for what it needs to get there.
+  const TimeNs next =
+      std::min({engine_.next_decision_ns(), due, death_at, unhandled_reaction_end()});
   const TimeNs settled = settled_ns();
   if (next != kNever && next <= end_ns_ && next > settled && next <= pace_ns) own_need_ns_ = next;
   finishing_ = false;
@@ -684,6 +689,42 @@ bool ConservativeStation::relevant_change(const PromiseMessage& cur, int waiter,
   return false;
 }
 
+TimeNs ConservativeStation::unhandled_reaction_end() const {
+  if (!published_ || !published_->derived) return kNever;
+  TimeNs t = kNever;
+  for (const RecentFrame& f : recent_)
+    if (f.station != config_.index && f.end_ns > decided_ns_ && f.end_ns < t &&
+        reaction_to(published_->shape, f.end_ns, f.head).any_ns != kNever)
+      t = f.end_ns;
+  return t;
+}
+
+bool ConservativeStation::handled_reaction() const {
+  if (!published_ || !published_->derived || finished_) return false;
+  return std::any_of(recent_.begin(), recent_.end(), [&](const RecentFrame& f) {
+    return f.station != config_.index && f.end_ns > published_->decided_ns &&
+           f.end_ns <= decided_ns_ &&
+           reaction_to(published_->shape, f.end_ns, f.head).any_ns != kNever;
+  });
+}
+
+// r's derived promise is not beyond the need while a frame it holds (its sender is among r's
+// inputs, so r is handed it) may bring a reaction: r says so once it has decided past that
+// frame (handled_reaction), by a message or by the frame it reacts with, and until then it
+// counts the frame's end as a decision of its own and asks for what that needs. (Not asking
+// for frames r never receives is what deadlocked the first attempt at this, 2026-12-23.)
+bool ConservativeStation::awaits_handling(TimeNs need, int r) const {
+  const NeighbourView* v = known(r);
+  if (!v || !v->last.derived) return false;
+  const PromiseMessage& m = v->last;
+  return std::any_of(recent_.begin(), recent_.end(), [&](const RecentFrame& f) {
+    return f.station != r && f.end_ns > m.decided_ns &&
+           std::any_of(m.inputs.begin(), m.inputs.end(),
+                       [&](const InputPromise& e) { return e.station == f.station; }) &&
+           reaction_to(m.shape, f.end_ns, f.head).any_ns <= need;
+  });
+}
+
 std::optional<PromiseMessage> ConservativeStation::take_message(bool force) {
   // Nothing new since the last call: the same message would be judged the same way.
   if (!force && published_ && generation_ == taken_generation_) return std::nullopt;
@@ -703,8 +744,12 @@ std::optional<PromiseMessage> ConservativeStation::take_message(bool force) {
   }
   // A changed need matters only to the station it names; a changed message only to a
   // neighbour that waits on this station.
-  const bool need_news = m.need_ns != kNever && m.need_from != config_.index &&
-                         (m.need_ns != published_->need_ns || m.need_from != published_->need_from);
+  // A changed need that goes without saying is not news (awaits_handling); it rides on the next
+  // message that goes out for another reason.
+  const bool need_news =
+      m.need_ns != kNever && m.need_from != config_.index &&
+      (m.need_ns != published_->need_ns || m.need_from != published_->need_from) &&
+      !awaits_handling(m.need_ns, m.need_from);
   // What a neighbour can derive of it rising far goes out unasked (its own state moved: a
   // frame handled, a submission made, an event past): a neighbour about to decide within that
   // gap would otherwise wait for a round trip of need and answer. Both read with its own views
@@ -723,7 +768,10 @@ std::optional<PromiseMessage> ConservativeStation::take_message(bool force) {
       break;
     }
   }
-  const bool due = force || need_news || leap || leap_to_never || for_waiter ||
+  // A frame its last message left it a reaction to is handled: its neighbours, who do not ask
+  // for that (awaits_handling), hear it now.
+  const bool handled = handled_reaction();
+  const bool due = force || need_news || leap || leap_to_never || for_waiter || handled ||
                    (finished_ && m.promise != published_->promise);
   if (!due) return std::nullopt;
   last_reason_ = force        ? &c_.messages_forced

@@ -197,6 +197,14 @@ class ConservativeStation {
   [[nodiscard]] PromiseMessage current_message() const;
   void need_of(PromiseMessage& m);
   [[nodiscard]] bool relevant_change(const PromiseMessage& cur, int waiter, TimeNs need) const;
+  // The earliest end of a frame it holds that its published message leaves it a reaction to
+  // (reaction_to), and that it has not decided past (kNever: none).
+  [[nodiscard]] TimeNs unhandled_reaction_end() const;
+  // It has decided past the end of such a frame since its last message: it says so unasked.
+  [[nodiscard]] bool handled_reaction() const;
+  // A need `need` naming station r goes without saying: r will speak by itself before it can
+  // matter (r's derived promise waits on a frame it has not handled).
+  [[nodiscard]] bool awaits_handling(TimeNs need, int r) const;
 
   StationConfig config_;
   Station engine_;

@@ -533,7 +533,9 @@ TEST(ConservativeStation, SaturatingFeedEqualsTheVirtualAir) {
 // virtual air, and few promise-only messages per air frame. The previous protocol (every need
 // asked every neighbour whose published promise was not beyond it) sent 34.0 (Cyclone, pace
 // real) and 44.8 (pace max) per frame for this string over DDS (BENCHMARKS.md, section 5);
-// derived promises send 2.2 and 3.8 here. The bounds (3 and 5 per frame) keep the tenfold cut.
+// derived promises sent 2.27 and 3.84 here, and since needs that wait on a frame the named
+// station has not handled go unsent (docs/station.md, "What the needs wait on") 1.19
+// and 2.08. The bounds (1.6 and 2.8 per frame) fail for the protocol before that.
 TEST(ConservativeStation, MainJobsStringSendsFewPromises) {
   const Scenario s =
       load_scenario_file(std::string(RIDANET_SOURCE_DIR) + "/deploy/scenarios/drill-pipe-5in.toml");
@@ -548,7 +550,7 @@ TEST(ConservativeStation, MainJobsStringSendsFewPromises) {
     ASSERT_GE(c.frames, 900u);
     const double per_frame =
         static_cast<double>(c.promise_messages) / static_cast<double>(c.frames);
-    EXPECT_LT(per_frame, pace_step ? 3.0 : 5.0) << (pace_step ? "paced" : "pace max");
+    EXPECT_LT(per_frame, pace_step ? 1.6 : 2.8) << (pace_step ? "paced" : "pace max");
     std::printf(
         "main job's string, %s: %llu frames, %llu promise-only messages (%llu need, %llu "
         "waiter, %llu leap)\n",
@@ -559,12 +561,12 @@ TEST(ConservativeStation, MainJobsStringSendsFewPromises) {
   }
 }
 
-// Thirty stations 30 m apart (the 100-station benchmark's spacing at CI size): each hears ~14
-// on either side, so the inputs of its neighbours beyond its range are known only as those
-// listed them (docs/station.md, "Where the 100-station needs go"). Equal to the virtual air in
-// every counter at pace max and paced. The promise-only messages are printed, and bounded
-// against a regression only (seed 5 on 2026-12-24: 14.9 per frame at pace max, 12.3 paced).
-TEST(ConservativeStation, ThirtyStationsAt30mEqualTheVirtualAir) {
+// Thirty stations 30 m apart (the 100-station benchmark's spacing, CI-sized): each hears ~14
+// on either side, so its neighbours' inputs beyond its range are known only as they listed them.
+// Equal to the virtual air at pace max and paced, and fewer promise-only messages per frame than
+// the protocol before handled-reaction announcements sent here (seed 5: 14.9 at pace max, 12.3
+// paced at 0.1 ms steps; now 10.2 and 9.0; seeds 1-3 within 0.3 of that).
+TEST(ConservativeStation, ThirtyStationsAt30mSendFewerPromises) {
   Scenario s = default_scenario();
   s.stations = 30;
   s.spacing_m = 30.0;
@@ -580,7 +582,7 @@ TEST(ConservativeStation, ThirtyStationsAt30mEqualTheVirtualAir) {
     ASSERT_GE(c.frames, 200u);
     const double per_frame =
         static_cast<double>(c.promise_messages) / static_cast<double>(c.frames);
-    EXPECT_LT(per_frame, pace_step ? 14.0 : 17.0) << (pace_step ? "paced" : "pace max");
+    EXPECT_LT(per_frame, pace_step ? 11.0 : 12.5) << (pace_step ? "paced" : "pace max");
     std::printf(
         "30 stations at 30 m, %s: %llu frames, %llu promise-only messages (%llu need, %llu "
         "waiter, %llu leap)\n",
