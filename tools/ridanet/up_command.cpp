@@ -624,7 +624,8 @@ double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessG
     if (k != shown) {
       // `shown` is also what the wait below compares with: set it quiet or not (with --quiet
       // it stayed SIZE_MAX, so the wait returned at once and this loop spun a core until all
-      // matched: 24 % of the launcher's samples in a 400-station start-up, BENCHMARKS.md 2).
+      // matched; perf of a 400-station start-up found the launcher's main thread busy in
+      // RunWatch::ready and in polling its children).
       if (!o.quiet) fmt::print(stderr, "  matched {}/{} stations\n", k, n);
       shown = k;
     }
