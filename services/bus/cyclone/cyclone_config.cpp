@@ -6,6 +6,17 @@
 #include <cstdlib>
 
 namespace ridanet::bus::cyclone {
+namespace {
+
+// Cyclone announces a participant again every min(SPDPInterval, lease - 2 s): 8 s with the
+// profile's 10 s participant lease (ddsi handle_xevk_spdp). It answers a participant only when
+// it first hears it, so an announcement dropped in a start-up's burst (the launcher's socket
+// overflows when 400 stations announce themselves: BENCHMARKS.md 2) is made good only by the
+// next round. 2 s: 400 stations, each its own participant, matched after 3.9-4.7 s instead of
+// 10.0-10.4 s, and an idle 400-station string's CPU did not rise measurably (BENCHMARKS.md 2).
+constexpr double kSpdpInterval_s = 2.0;
+
+}  // namespace
 
 std::string tracing_xml() {
   // Diagnostics only: RIDANET_CYCLONE_TRACE=discovery,... writes Cyclone's trace of those
@@ -50,11 +61,12 @@ std::string config_xml(const NetworkProfile& p, int32_t domain_id, const Discove
       "<Ports><Base>{}</Base><DomainGain>{}</DomainGain><ParticipantGain>{}</ParticipantGain>"
       "</Ports>"
       "<LeaseDuration>{:.3f}s</LeaseDuration>"
+      "<SPDPInterval>{:.3f}s</SPDPInterval>"
       "</Discovery>"
       "{}"
       "</Domain></CycloneDDS>",
       p.interface_address, index, peers, base, p.domain_gain, p.participant_gain,
-      p.participant_lease_s, tracing_xml());
+      p.participant_lease_s, kSpdpInterval_s, tracing_xml());
 }
 
 }  // namespace ridanet::bus::cyclone
