@@ -651,8 +651,8 @@ double wait_matched(const UpOptions& o, std::size_t n, RunWatch& watch, ProcessG
   if (interrupted) throw Exit{130};
   fmt::print(stderr, "ridanet up: only {}/{} stations matched their neighbours within {:.0f} s\n",
              ready_count(), n, timeout_s);
-  // Even scoped to the radio neighbourhood (docs/discovery.md), 400 participants on 2 shared
-  // cores took 47 s on Cyclone and did not match on Fast DDS or mixed (BENCHMARKS.md, "Scale").
+  // Scoped to the radio neighbourhood (docs/discovery.md), 400 participants on 2 cores match
+  // in 4-5 s on Cyclone; 100 on Fast DDS or mixed do not run (BENCHMARKS.md, "Scale").
   if (o.participant == "station" && n > 200)
     fmt::print(stderr,
                "ridanet up: {} stations are {} DDS participants; --participant process lets the "
