@@ -321,6 +321,21 @@ void expect_equal(const VirtualAirReport& v, const Outcome& c) {
   }
 }
 
+// Promise-only messages per air frame below `bound`, printed with their reasons (`what` names
+// the string and the pacing).
+void expect_promises_per_frame_below(const Outcome& c, std::uint64_t min_frames, double bound,
+                                     const std::string& what) {
+  ASSERT_GE(c.frames, min_frames) << what;
+  const double per_frame = static_cast<double>(c.promise_messages) / static_cast<double>(c.frames);
+  EXPECT_LT(per_frame, bound) << what;
+  std::printf("%s: %llu frames, %llu promise-only messages (%llu need, %llu waiter, %llu leap)\n",
+              what.c_str(), static_cast<unsigned long long>(c.frames),
+              static_cast<unsigned long long>(c.promise_messages),
+              static_cast<unsigned long long>(c.for_need),
+              static_cast<unsigned long long>(c.for_waiter),
+              static_cast<unsigned long long>(c.for_leap));
+}
+
 VirtualAirReport run_virtual(const std::vector<StationConfig>& cfgs,
                              const SyntheticStreamParams& sp, TimeNs duration_ns,
                              std::optional<std::uint64_t> saturate_packets = std::nullopt) {
@@ -547,17 +562,9 @@ TEST(ConservativeStation, MainJobsStringSendsFewPromises) {
   for (const TimeNs pace_step : {TimeNs{1'000'000}, TimeNs{0}}) {
     const auto c = run_conservative(cfgs, sp, d, 41, pace_step);
     expect_equal(v, c);
-    ASSERT_GE(c.frames, 900u);
-    const double per_frame =
-        static_cast<double>(c.promise_messages) / static_cast<double>(c.frames);
-    EXPECT_LT(per_frame, pace_step ? 1.6 : 2.8) << (pace_step ? "paced" : "pace max");
-    std::printf(
-        "main job's string, %s: %llu frames, %llu promise-only messages (%llu need, %llu "
-        "waiter, %llu leap)\n",
-        pace_step ? "paced" : "pace max", static_cast<unsigned long long>(c.frames),
-        static_cast<unsigned long long>(c.promise_messages),
-        static_cast<unsigned long long>(c.for_need), static_cast<unsigned long long>(c.for_waiter),
-        static_cast<unsigned long long>(c.for_leap));
+    expect_promises_per_frame_below(
+        c, 900u, pace_step ? 1.6 : 2.8,
+        std::string("main job's string, ") + (pace_step ? "paced" : "pace max"));
   }
 }
 
@@ -579,17 +586,9 @@ TEST(ConservativeStation, ThirtyStationsAt30mSendFewerPromises) {
   for (const TimeNs pace_step : {TimeNs{0}, TimeNs{100'000}}) {
     const auto c = run_conservative(cfgs, sp, d, 5, pace_step);
     expect_equal(v, c);
-    ASSERT_GE(c.frames, 200u);
-    const double per_frame =
-        static_cast<double>(c.promise_messages) / static_cast<double>(c.frames);
-    EXPECT_LT(per_frame, pace_step ? 11.0 : 12.5) << (pace_step ? "paced" : "pace max");
-    std::printf(
-        "30 stations at 30 m, %s: %llu frames, %llu promise-only messages (%llu need, %llu "
-        "waiter, %llu leap)\n",
-        pace_step ? "paced" : "pace max", static_cast<unsigned long long>(c.frames),
-        static_cast<unsigned long long>(c.promise_messages),
-        static_cast<unsigned long long>(c.for_need), static_cast<unsigned long long>(c.for_waiter),
-        static_cast<unsigned long long>(c.for_leap));
+    expect_promises_per_frame_below(
+        c, 200u, pace_step ? 11.0 : 12.5,
+        std::string("30 stations at 30 m, ") + (pace_step ? "paced" : "pace max"));
   }
 }
 
