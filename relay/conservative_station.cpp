@@ -700,7 +700,9 @@ TimeNs ConservativeStation::unhandled_reaction_end() const {
 }
 
 bool ConservativeStation::handled_reaction() const {
-  if (!published_ || !published_->derived || finished_) return false;
+  // Nothing decided since the last message: no frame can have been handled in between.
+  if (!published_ || !published_->derived || finished_ || decided_ns_ <= published_->decided_ns)
+    return false;
   return std::any_of(recent_.begin(), recent_.end(), [&](const RecentFrame& f) {
     return f.station != config_.index && f.end_ns > published_->decided_ns &&
            f.end_ns <= decided_ns_ &&
@@ -770,9 +772,9 @@ std::optional<PromiseMessage> ConservativeStation::take_message(bool force) {
   }
   // A frame its last message left it a reaction to is handled: its neighbours, who do not ask
   // for that (awaits_handling), hear it now.
-  const bool handled = handled_reaction();
-  const bool due = force || need_news || leap || leap_to_never || for_waiter || handled ||
-                   (finished_ && m.promise != published_->promise);
+  // handled_reaction() last: it walks the recent frames, and any other reason suffices.
+  const bool due = force || need_news || leap || leap_to_never || for_waiter ||
+                   (finished_ && m.promise != published_->promise) || handled_reaction();
   if (!due) return std::nullopt;
   last_reason_ = force        ? &c_.messages_forced
                  : need_news  ? &c_.messages_for_need

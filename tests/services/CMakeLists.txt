@@ -54,20 +54,14 @@ set_target_properties(services_test_neighbour_liveliness PROPERTIES RUNTIME_OUTP
                                                                     ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(services_test_neighbour_liveliness PROPERTIES LABELS "services")
 
-# The radio's control packets: DDS-free, but compiled into the relay host.
-add_executable(services_test_control_packets test_control_packets.cpp)
-target_include_directories(services_test_control_packets PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(services_test_control_packets PRIVATE ridanet_station_host GTest::gtest
-                      GTest::gtest_main ridanet_warnings)
-set_target_properties(services_test_control_packets PROPERTIES RUNTIME_OUTPUT_DIRECTORY
-                                                               ${CMAKE_BINARY_DIR}/tests)
-gtest_discover_tests(services_test_control_packets PROPERTIES LABELS "services")
-
-# The relay's words for a dropped payload.
-add_executable(services_test_payload_description test_payload_description.cpp)
-target_include_directories(services_test_payload_description PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(services_test_payload_description PRIVATE ridanet_station_host GTest::gtest
-                      GTest::gtest_main ridanet_warnings)
-set_target_properties(services_test_payload_description PROPERTIES RUNTIME_OUTPUT_DIRECTORY
-                                                                   ${CMAKE_BINARY_DIR}/tests)
-gtest_discover_tests(services_test_payload_description PROPERTIES LABELS "services")
+# The radio's control packets and the relay's words for a dropped payload: DDS-free, but
+# compiled into the relay host.
+foreach(stem control_packets payload_description)
+  add_executable(services_test_${stem} test_${stem}.cpp)
+  target_include_directories(services_test_${stem} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(services_test_${stem} PRIVATE ridanet_station_host GTest::gtest
+                        GTest::gtest_main ridanet_warnings)
+  set_target_properties(services_test_${stem} PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                         ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(services_test_${stem} PROPERTIES LABELS "services")
+endforeach()
