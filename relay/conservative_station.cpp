@@ -79,8 +79,15 @@ ConservativeStation::ConservativeStation(StationConfig config, TimeNs start_ns, 
     NeighbourView v;
     v.last.station = n.index;
     v.last.promise = {start_ns, start_ns, start_ns};
-    neighbours_[n.index] = v;
+    neighbours_.emplace_back(n.index, v);
   }
+  // In string order, each once: the sweeps of refresh() and every walk over the neighbours
+  // read them in that order, and a vector is walked several times faster than a map.
+  std::sort(neighbours_.begin(), neighbours_.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  neighbours_.erase(std::unique(neighbours_.begin(), neighbours_.end(),
+                                [](const auto& a, const auto& b) { return a.first == b.first; }),
+                    neighbours_.end());
   for (auto& [index, v] : neighbours_) {
     if (static_cast<std::size_t>(index) >= by_index_.size())
       by_index_.resize(static_cast<std::size_t>(index) + 1, nullptr);
@@ -105,19 +112,19 @@ void ConservativeStation::end_void(NeighbourView& v) const {
 }
 
 void ConservativeStation::on_promise(const PromiseMessage& m) {
-  auto it = neighbours_.find(m.station);
-  if (it == neighbours_.end()) return;
-  end_void(it->second);
-  it->second.present = true;
-  it->second.promised = true;
-  it->second.last = m;
+  NeighbourView* v = find(m.station);
+  if (!v) return;
+  end_void(*v);
+  v->present = true;
+  v->promised = true;
+  v->last = m;
+  index_inputs(*v, m.station);
   touch();
 }
 
 void ConservativeStation::on_frame(const AirFrame& frame) {
-  const auto it = neighbours_.find(frame.station);
-  if (it != neighbours_.end()) {
-    const NeighbourView& v = it->second;
+  if (const NeighbourView* n = find(frame.station)) {
+    const NeighbourView& v = *n;
     const TimeNs silent = v.voided ? void_horizon() : v.silent_through_ns;
     if (frame.start_ns <= silent) {
       ++c_.frames_in_void;
@@ -140,16 +147,30 @@ void ConservativeStation::record(const AirFrame& frame) {
   r.head.assign(frame.psdu.begin(),
                 frame.psdu.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(
                                          frame.psdu.size(), kRecentHeadOctets)));
-  recent_.push_back(std::move(r));
+  // Kept in order of their ends (frames of different senders may come out of it), so that a
+  // walk over the frames ending after some decision starts at the first of them.
+  if (recent_.empty() || recent_.back().end_ns <= r.end_ns) {
+    recent_.push_back(std::move(r));
+    return;
+  }
+  const auto at = std::upper_bound(recent_.begin(), recent_.end(), r.end_ns,
+                                   [](TimeNs t, const RecentFrame& f) { return t < f.end_ns; });
+  recent_.insert(at, std::move(r));
+}
+
+std::deque<ConservativeStation::RecentFrame>::const_iterator ConservativeStation::ending_after(
+    TimeNs t) const {
+  return std::upper_bound(recent_.begin(), recent_.end(), t,
+                          [](TimeNs x, const RecentFrame& f) { return x < f.end_ns; });
 }
 
 // The engine hears of it too (routes around a lost neighbour, back to a returned one). The
 // MAC restart that may follow is placed where it keeps the promise already published: at the
 // earliest a CCA and a turnaround before it.
 void ConservativeStation::set_present(int neighbour, bool present, TimeNs now_ns) {
-  auto it = neighbours_.find(neighbour);
-  if (it == neighbours_.end()) return;
-  NeighbourView& v = it->second;
+  NeighbourView* found = find(neighbour);
+  if (!found) return;
+  NeighbourView& v = *found;
   const bool was = v.present;
   touch();
   if (present) end_void(v);
@@ -186,12 +207,13 @@ void ConservativeStation::set_present(int neighbour, bool present, TimeNs now_ns
   v.last.need_from = -1;
   v.last.derived = false;
   v.last.inputs.clear();
+  index_inputs(v, neighbour);
 }
 
 void ConservativeStation::set_absent_at_start(int neighbour, TimeNs now_ns) {
-  auto it = neighbours_.find(neighbour);
-  if (started_ || it == neighbours_.end() || it->second.present || !it->second.engine_alive) return;
-  it->second.engine_alive = false;
+  NeighbourView* v = find(neighbour);
+  if (started_ || !v || v->present || !v->engine_alive) return;
+  v->engine_alive = false;
   engine_.set_neighbour_alive(neighbour, false, now_ns);
   touch();
 }
@@ -220,9 +242,18 @@ PromiseShape ConservativeStation::own_shape() const {
   return shape;
 }
 
-const ConservativeStation::NeighbourView* ConservativeStation::known(int station) const {
+ConservativeStation::NeighbourView* ConservativeStation::find(int station) {
   if (station < 0 || static_cast<std::size_t>(station) >= by_index_.size()) return nullptr;
-  const NeighbourView* v = by_index_[static_cast<std::size_t>(station)];
+  return by_index_[static_cast<std::size_t>(station)];
+}
+
+const ConservativeStation::NeighbourView* ConservativeStation::find(int station) const {
+  if (station < 0 || static_cast<std::size_t>(station) >= by_index_.size()) return nullptr;
+  return by_index_[static_cast<std::size_t>(station)];
+}
+
+const ConservativeStation::NeighbourView* ConservativeStation::known(int station) const {
+  const NeighbourView* v = find(station);
   return v && v->present ? v : nullptr;
 }
 
@@ -242,31 +273,54 @@ std::pair<Promise, Promise> ConservativeStation::derive(const NeighbourView& v, 
   const PromiseMessage& m = v.last;
   if (!m.derived) return {m.promise, m.promise};
   const int me = config_.index;
-  PromiseInputs in{kNever, kNever, kNever, kNever, kNever};
-  for (const InputPromise& e : m.inputs) {
-    TimeNs a = e.any_ns;
-    TimeNs d = e.data_ns;
-    if (e.station == me) {
+  static const PromiseShape kAnyHop;
+  PromiseInputs in = v.fixed;
+  for (const InputTerm& t : v.terms) {
+    TimeNs a = t.any_ns;
+    TimeNs d = t.data_ns;
+    if (!t.view) {
       a = std::max(a, self_view_.any_ns);
-      d = std::max(d, data_from(me, k));
-    } else if (const NeighbourView* n = known(e.station); n && e.station != k) {
-      a = std::max(a, n->view.any_ns);
-      d = std::max(d, data_from(e.station, k));
+      d = std::max(d, data_to(self_shape_, self_view_, self_others_, me, k));
+    } else if (const NeighbourView& n = *t.view; n.present) {
+      a = std::max(a, n.view.any_ns);
+      d = std::max(
+          d, data_to(n.last.derived ? n.last.shape : kAnyHop, n.view, n.others, t.station, k));
     }
     in.any_in_ns = std::min(in.any_in_ns, a);
-    (e.station < k ? in.uplink_in_ns : in.downlink_in_ns) =
-        std::min(e.station < k ? in.uplink_in_ns : in.downlink_in_ns, d);
+    TimeNs& dir = t.station < k ? in.uplink_in_ns : in.downlink_in_ns;
+    dir = std::min(dir, d);
   }
   const Promise cap{m.horizon_ns, m.horizon_ns, m.horizon_ns};
   const Promise bare = promise_of(m.shape, in);
   Promise p = min_of(bare, cap);
   Promise o = min_of(others_of(m.shape, in, bare), cap);
-  for (const RecentFrame& f : recent_)
-    if (f.end_ns > m.decided_ns && f.station != k) {
-      p = min_of(p, reaction_to(m.shape, f.end_ns, f.head));
-      o = min_of(o, others_reaction_to(m.shape, f.end_ns, f.head));
+  for (auto f = ending_after(m.decided_ns); f != recent_.end(); ++f)
+    if (f->station != k) {
+      const Promise r = reaction_to(m.shape, f->end_ns, f->head);
+      if (r.any_ns == kNever) continue;  // no reaction (others_of_reaction keeps "never")
+      p = min_of(p, r);
+      o = min_of(o, others_of_reaction(m.shape, r));
     }
   return {at_least(p, m.promise), at_least(o, m.promise)};
+}
+
+// A message's inputs as derive() reads them, worked out once when it arrives: the inputs this
+// station never has a view of (not its neighbours, and k itself) fold into one constant; the
+// others point at the view to compare with (nullptr: its own).
+void ConservativeStation::index_inputs(NeighbourView& v, int k) {
+  v.fixed = PromiseInputs{kNever, kNever, kNever, kNever, kNever};
+  v.terms.clear();
+  if (!v.last.derived) return;
+  for (const InputPromise& e : v.last.inputs) {
+    const NeighbourView* n = e.station == k ? nullptr : find(e.station);
+    if (e.station == config_.index || n) {
+      v.terms.push_back({e.station, n, e.any_ns, e.data_ns});
+      continue;
+    }
+    v.fixed.any_in_ns = std::min(v.fixed.any_in_ns, e.any_ns);
+    TimeNs& dir = e.station < k ? v.fixed.uplink_in_ns : v.fixed.downlink_in_ns;
+    dir = std::min(dir, e.data_ns);
+  }
 }
 
 // Data frames station `from` (itself or a present neighbour) may still send to station `to`,
@@ -284,9 +338,8 @@ Promise ConservativeStation::conveyed(const PromiseMessage& m) const {
   if (!m.derived) return m.promise;
   Promise p =
       min_of(promise_of(m.shape, self_inputs()), {m.horizon_ns, m.horizon_ns, m.horizon_ns});
-  for (const RecentFrame& f : recent_)
-    if (f.end_ns > m.decided_ns && f.station != config_.index)
-      p = min_of(p, reaction_to(m.shape, f.end_ns, f.head));
+  for (auto f = ending_after(m.decided_ns); f != recent_.end(); ++f)
+    if (f->station != config_.index) p = min_of(p, reaction_to(m.shape, f->end_ns, f->head));
   return at_least(p, m.promise);
 }
 
@@ -335,6 +388,7 @@ PromiseInputs ConservativeStation::self_inputs() const {
 void ConservativeStation::refresh() {
   if (!dirty_) return;
   dirty_ = false;
+  settled_valid_ = false;  // the views change below
   const Promise never = never_promise();
   const PromiseShape shape = own_shape();
   self_shape_ = shape;
@@ -389,10 +443,13 @@ void ConservativeStation::refresh() {
 }
 
 TimeNs ConservativeStation::settled_ns() const {
+  if (settled_valid_) return settled_cache_;
   TimeNs p = kNever;
   for (const auto& [index, v] : neighbours_)
     if (v.present) p = std::min(p, v.view.any_ns);
-  return minus_one(p);
+  settled_cache_ = minus_one(p);
+  settled_valid_ = true;
+  return settled_cache_;
 }
 
 // Which term binds each component of each derived promise (after refresh). The promise is
@@ -407,10 +464,10 @@ void ConservativeStation::find_causes(int node) {
     bare.own = never_promise();
     for (const InputPromise& e : inputs) {
       const bool mine = e.station == me;
-      auto it = neighbours_.find(e.station);
-      const bool known = mine || (it != neighbours_.end() && it->second.present && e.station != k);
+      const NeighbourView* n = find(e.station);
+      const bool known = mine || (n && n->present && e.station != k);
       if (!known) continue;
-      const Promise& fresh = mine ? self_view_ : it->second.view;
+      const Promise& fresh = mine ? self_view_ : n->view;
       const int data_comp = e.station < k ? 1 : 2;
       for (int part = 0; part < 2; ++part) {
         const TimeNs listed = part == 0 ? e.any_ns : e.data_ns;
@@ -435,17 +492,16 @@ void ConservativeStation::find_causes(int node) {
     PromiseInputs in{kNever, kNever, kNever, kNever, kNever};
     for (const InputPromise& e : m.inputs) {
       const bool mine = e.station == me;
-      auto it = neighbours_.find(e.station);
-      const bool known = mine || (it != neighbours_.end() && it->second.present && e.station != k);
-      const Promise fresh = known ? (mine ? self_view_ : it->second.view) : Promise{-1, -1, -1};
+      const NeighbourView* n = find(e.station);
+      const bool known = mine || (n && n->present && e.station != k);
+      const Promise fresh = known ? (mine ? self_view_ : n->view) : Promise{-1, -1, -1};
       if (fresh.any_ns <= e.any_ns) in.any_in_ns = std::min(in.any_in_ns, e.any_ns);
       TimeNs& d = e.station < k ? in.uplink_in_ns : in.downlink_in_ns;
       if ((known ? data_from(e.station, k) : TimeNs{-1}) <= e.data_ns) d = std::min(d, e.data_ns);
     }
     Promise p = min_of(promise_of(m.shape, in), {m.horizon_ns, m.horizon_ns, m.horizon_ns});
-    for (const RecentFrame& f : recent_)
-      if (f.end_ns > m.decided_ns && f.station != k)
-        p = min_of(p, reaction_to(m.shape, f.end_ns, f.head));
+    for (auto f = ending_after(m.decided_ns); f != recent_.end(); ++f)
+      if (f->station != k) p = min_of(p, reaction_to(m.shape, f->end_ns, f->head));
     return at_least(p, m.promise);
   };
   auto assign = [&](const Promise& held, const std::array<Cause, 3>& fresh_cause,
@@ -455,9 +511,9 @@ void ConservativeStation::find_causes(int node) {
         cause[comp] = fresh_cause[comp];
   };
   if (node != me) {
-    auto it = neighbours_.find(node);
-    if (it == neighbours_.end()) return;
-    NeighbourView& v = it->second;
+    NeighbourView* found = find(node);
+    if (!found) return;
+    NeighbourView& v = *found;
     v.cause.fill(Cause{node, -1});
     if (!v.present || !v.last.derived) return;
     std::array<Cause, 3> c;
@@ -487,8 +543,8 @@ int ConservativeStation::root_of(Cause c) {
     const std::array<Cause, 3>* next = nullptr;
     if (c.station == me) {
       next = &self_cause_;
-    } else if (auto it = neighbours_.find(c.station); it != neighbours_.end()) {
-      next = &it->second.cause;
+    } else if (NeighbourView* n = find(c.station)) {
+      next = &n->cause;
     }
     if (!next) return c.station;
     const Cause n = (*next)[static_cast<std::size_t>(c.component)];
@@ -675,9 +731,10 @@ bool ConservativeStation::relevant_change(const PromiseMessage& cur, int waiter,
   if (pub.shape.in_flight && !cur.shape.in_flight) return true;
   if (pub.horizon_ns <= need && cur.horizon_ns > pub.horizon_ns) return true;
   if (cur.decided_ns > pub.decided_ns) {
-    for (const RecentFrame& f : recent_) {
-      if (f.station == me || f.end_ns <= pub.decided_ns || f.end_ns > cur.decided_ns) continue;
-      if (reaction_to(pub.shape, f.end_ns, f.head).any_ns <= need) return true;
+    for (auto f = ending_after(pub.decided_ns); f != recent_.end() && f->end_ns <= cur.decided_ns;
+         ++f) {
+      if (f->station == me) continue;
+      if (reaction_to(pub.shape, f->end_ns, f->head).any_ns <= need) return true;
     }
   }
   for (const InputPromise& e : pub.inputs) {
@@ -691,23 +748,24 @@ bool ConservativeStation::relevant_change(const PromiseMessage& cur, int waiter,
 
 TimeNs ConservativeStation::unhandled_reaction_end() const {
   if (!published_ || !published_->derived) return kNever;
-  TimeNs t = kNever;
-  for (const RecentFrame& f : recent_)
-    if (f.station != config_.index && f.end_ns > decided_ns_ && f.end_ns < t &&
-        reaction_to(published_->shape, f.end_ns, f.head).any_ns != kNever)
-      t = f.end_ns;
-  return t;
+  // The first in order of ends is the earliest.
+  for (auto f = ending_after(decided_ns_); f != recent_.end(); ++f)
+    if (f->station != config_.index &&
+        reaction_to(published_->shape, f->end_ns, f->head).any_ns != kNever)
+      return f->end_ns;
+  return kNever;
 }
 
 bool ConservativeStation::handled_reaction() const {
   // Nothing decided since the last message: no frame can have been handled in between.
   if (!published_ || !published_->derived || finished_ || decided_ns_ <= published_->decided_ns)
     return false;
-  return std::any_of(recent_.begin(), recent_.end(), [&](const RecentFrame& f) {
-    return f.station != config_.index && f.end_ns > published_->decided_ns &&
-           f.end_ns <= decided_ns_ &&
-           reaction_to(published_->shape, f.end_ns, f.head).any_ns != kNever;
-  });
+  for (auto f = ending_after(published_->decided_ns);
+       f != recent_.end() && f->end_ns <= decided_ns_; ++f)
+    if (f->station != config_.index &&
+        reaction_to(published_->shape, f->end_ns, f->head).any_ns != kNever)
+      return true;
+  return false;
 }
 
 // r's derived promise is not beyond the need while a frame it holds (its sender is among r's
@@ -719,8 +777,8 @@ bool ConservativeStation::awaits_handling(TimeNs need, int r) const {
   const NeighbourView* v = known(r);
   if (!v || !v->last.derived) return false;
   const PromiseMessage& m = v->last;
-  return std::any_of(recent_.begin(), recent_.end(), [&](const RecentFrame& f) {
-    return f.station != r && f.end_ns > m.decided_ns &&
+  return std::any_of(ending_after(m.decided_ns), recent_.end(), [&](const RecentFrame& f) {
+    return f.station != r &&
            std::any_of(m.inputs.begin(), m.inputs.end(),
                        [&](const InputPromise& e) { return e.station == f.station; }) &&
            reaction_to(m.shape, f.end_ns, f.head).any_ns <= need;

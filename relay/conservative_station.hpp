@@ -14,7 +14,6 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
-#include <map>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -157,6 +156,15 @@ class ConservativeStation {
     int station = -1;
     int component = -1;  // 0 any, 1 uplink, 2 downlink
   };
+  struct NeighbourView;
+  // An input of a neighbour's message that this station may know better: itself (view
+  // nullptr) or one of its neighbours other than the sender.
+  struct InputTerm {
+    int station = 0;
+    const NeighbourView* view = nullptr;
+    TimeNs any_ns = 0;
+    TimeNs data_ns = 0;
+  };
   struct NeighbourView {
     bool present = false;
     bool promised = false;
@@ -168,6 +176,9 @@ class ConservativeStation {
     Promise view;    // derived: the latest promise its message and what we know allow
     Promise others;  // the same for its data frames to a station other than its next hop
     std::array<Cause, 3> cause;
+    // Its message's inputs as derive() reads them (index_inputs).
+    PromiseInputs fixed;
+    std::vector<InputTerm> terms;
   };
   // A frame heard or sent, as far as a neighbour's reaction to it goes.
   struct RecentFrame {
@@ -177,11 +188,14 @@ class ConservativeStation {
   };
   class CheckingSink;
   void record(const AirFrame& frame);
+  // The first of recent_ (in order of ends) that ends after t.
+  [[nodiscard]] std::deque<RecentFrame>::const_iterator ending_after(TimeNs t) const;
   void refresh();
   [[nodiscard]] PromiseShape own_shape() const;
   // Its promise and its `others` (relay/promise.hpp, others_of).
   [[nodiscard]] std::pair<Promise, Promise> derive(const NeighbourView& v, int k) const;
   [[nodiscard]] TimeNs data_from(int from, int to) const;
+  void index_inputs(NeighbourView& v, int k);
   [[nodiscard]] PromiseInputs self_inputs() const;
   void find_causes(int node);
   [[nodiscard]] int root_of(Cause c);
@@ -190,7 +204,10 @@ class ConservativeStation {
   [[nodiscard]] TimeNs settled_ns() const;
   [[nodiscard]] TimeNs horizon_ns() const;
   [[nodiscard]] bool all_present() const;
-  // A present neighbour's view by its index (nullptr: not a neighbour, or absent).
+  // A neighbour's view by its index (nullptr: not a neighbour).
+  [[nodiscard]] NeighbourView* find(int station);
+  [[nodiscard]] const NeighbourView* find(int station) const;
+  // The same, present (nullptr: not a neighbour, or absent).
   [[nodiscard]] const NeighbourView* known(int station) const;
   [[nodiscard]] Promise conveyed(const PromiseMessage& m) const;
   [[nodiscard]] TimeNs liveliness_floor_ns() const;
@@ -210,8 +227,8 @@ class ConservativeStation {
   Station engine_;
   TimeNs end_ns_;
   Submitter* submitter_;
-  std::map<int, NeighbourView> neighbours_;
-  std::vector<NeighbourView*> by_index_;  // into neighbours_ (its nodes do not move)
+  std::vector<std::pair<int, NeighbourView>> neighbours_;  // by index; fixed after construction
+  std::vector<NeighbourView*> by_index_;  // into neighbours_ (never resized, so they stay)
   std::optional<PromiseMessage> published_;
   TimeNs own_need_ns_ = kNever;
   TimeNs decided_ns_;
@@ -226,12 +243,12 @@ class ConservativeStation {
       deaths_;  // told to the engine when decided reaches at_ns  // presence before the first step
                 // is discovery, not a change
   std::vector<std::size_t> open_voids_;  // indices into c_.voids still waiting for their end
-  std::deque<RecentFrame> recent_;       // frames a neighbour may not have handled yet
-  Promise self_view_;                    // its own promise from the derived views
-  Promise self_others_;                  // and to stations other than its next hops
-  PromiseShape self_shape_;              // its shape as of the last refresh
-  TimeNs max_horizon_published_ = 0;     // liveliness changes reach the engine no sooner
-  bool finishing_ = false;               // its need is the run's end alone
+  std::deque<RecentFrame> recent_;    // frames a neighbour may not have handled yet, by their ends
+  Promise self_view_;                 // its own promise from the derived views
+  Promise self_others_;               // and to stations other than its next hops
+  PromiseShape self_shape_;           // its shape as of the last refresh
+  TimeNs max_horizon_published_ = 0;  // liveliness changes reach the engine no sooner
+  bool finishing_ = false;            // its need is the run's end alone
   // The derived views are recomputed only when something they rest on moved (touch()); a
   // message is judged again only when they or what it has decided moved (generation_).
   bool dirty_ = true;
@@ -239,8 +256,13 @@ class ConservativeStation {
   std::uint64_t taken_generation_ = ~std::uint64_t{0};
   void touch() {
     dirty_ = true;
+    settled_valid_ = false;  // presence, or the views with the next refresh, may move
     ++generation_;
   }
+  // settled_ns() as of the last change of the views or of presence (it is read on every turn
+  // of step's loop).
+  mutable TimeNs settled_cache_ = 0;
+  mutable bool settled_valid_ = false;
   std::array<Cause, 3> self_cause_;
   ConservativeCounters c_;
   std::uint64_t* last_reason_ = nullptr;  // the counter the last message taken went to

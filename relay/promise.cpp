@@ -85,20 +85,17 @@ Promise others_of(const PromiseShape& s, const PromiseInputs& in, const Promise&
   return p;
 }
 
-Promise others_reaction_to(const PromiseShape& s, TimeNs end_ns,
-                           std::span<const std::uint8_t> psdu) {
-  Promise p = reaction_to(s, end_ns, psdu);
+Promise others_of_reaction(const PromiseShape& s, const Promise& reaction) {
+  Promise p = reaction;
   if (s.digimesh) return p;
   if (s.uplink_hop >= 0) p.uplink_ns = saturating_add(p.uplink_ns, s.reroute_ns);
   if (s.downlink_hop >= 0) p.downlink_ns = saturating_add(p.downlink_ns, s.reroute_ns);
   return p;
 }
 
-TimeNs data_to(const PromiseShape& s, const Promise& promise, const Promise& others, int from,
-               int to) {
-  if (from < to)
-    return s.uplink_hop < 0 || s.uplink_hop == to ? promise.uplink_ns : others.uplink_ns;
-  return s.downlink_hop < 0 || s.downlink_hop == to ? promise.downlink_ns : others.downlink_ns;
+Promise others_reaction_to(const PromiseShape& s, TimeNs end_ns,
+                           std::span<const std::uint8_t> psdu) {
+  return others_of_reaction(s, reaction_to(s, end_ns, psdu));
 }
 
 }  // namespace ridanet::relay

@@ -106,10 +106,16 @@ inline constexpr TimeNs kJoinHorizon_ns = 200'000'000;
                                 const Promise& promise);
 [[nodiscard]] Promise others_reaction_to(const PromiseShape& shape, TimeNs frame_end_ns,
                                          std::span<const std::uint8_t> psdu);
+// The same from reaction_to's result for that frame (one parse of the frame for both).
+[[nodiscard]] Promise others_of_reaction(const PromiseShape& shape, const Promise& reaction);
 
 // Its data frames to station `to` (it is station `from`), given its promise and others_of:
-// up when from < to, down otherwise.
-[[nodiscard]] TimeNs data_to(const PromiseShape& shape, const Promise& promise,
-                             const Promise& others, int from, int to);
+// up when from < to, down otherwise. Inline: the derivation reads it for every input.
+[[nodiscard]] inline TimeNs data_to(const PromiseShape& s, const Promise& promise,
+                                    const Promise& others, int from, int to) {
+  if (from < to)
+    return s.uplink_hop < 0 || s.uplink_hop == to ? promise.uplink_ns : others.uplink_ns;
+  return s.downlink_hop < 0 || s.downlink_hop == to ? promise.downlink_ns : others.downlink_ns;
+}
 
 }  // namespace ridanet::relay
