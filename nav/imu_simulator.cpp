@@ -55,7 +55,9 @@ ImuSimulationStep ImuSimulator::next() {
   const double dt = 1.0 / rate_hz_;
   const double t = static_cast<double>(index_) * dt;
   ImuSimulationStep step;
-  step.truth = table_.truth(t);
+  // The sample averages over its interval (rida_table.hpp: what a sampled rate sensor reports
+  // of the stepper's position-error ripple); identical to truth(t) without a position error.
+  step.truth = table_.truth_over_interval(t, dt);
 
   Eigen::Vector3d gyro = step.truth.gyro_radps;
   Eigen::Vector3d accel = step.truth.accel_mps2;

@@ -4,6 +4,8 @@
 // Sample k is taken at t_k = k / sample_rate_hz (k = 0 .. N-1, N = round(duration * rate)):
 //   gyro  = errors( w_ib^b(t_k) + vibration )      accel = errors( f_ib^b(t_k) + vibration )
 //   mag   = magnetometer( C_nb(t_k) )               encoder = counts( theta(t_k) )
+// (with a table position error, RidaTableConfig::position_error, the error's share of the spin
+// rate is its mean over [t_{k-1}, t_k]: RidaTable::truth_over_interval)
 // The error model runs with dt = 1 / sample_rate_hz, so white-noise densities keep their
 // meaning at any rate.
 //

@@ -139,6 +139,8 @@ namespace {
 // Seed stream of the diagnostic white encoder reading (MonteCarloConfig::EncoderReading): its
 // own, so the other draws stay paired with the truncating runs.
 constexpr std::uint64_t kEncoderReadingSeedStream = 0xE7C;
+// Seed stream of the table's stepper position error (MonteCarloConfig::TablePositionError).
+constexpr std::uint64_t kTablePositionErrorSeedStream = 0x57E9;
 
 // The sensor error each bias state stands for at this instant: turn-on bias, the Gauss-Markov
 // drift where the filter models it as a bias (tau >= kFoldCorrelationTime_s; shorter drifts
@@ -229,6 +231,12 @@ MonteCarloResult run_thesis_monte_carlo(const MonteCarloConfig& mc) {
           mc.preset, seed, mc.table_roll_deg * kDegToRad, mc.table_pitch_deg * kDegToRad);
       sim.errors = params;
       sim.table.azimuth_rad = mc.azimuth_deg * kDegToRad;
+      if (mc.table_position_error == MonteCarloConfig::TablePositionError::kStepper) {
+        // One motor per unit: the same error under both methods (the ZUPT table holds at the
+        // commanded 0, where the error is 0 by definition).
+        sim.table.position_error =
+            StepperPositionError::draw(derive_seed(seed, kTablePositionErrorSeedStream));
+      }
       if (method == AidingMethod::kRida) {
         sim.profile = {ProfileSegment::hold(mc.static_s),
                        ProfileSegment::run(mc.rida_rate_dps * kDegToRad, mc.rotate_s)};

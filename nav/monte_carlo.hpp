@@ -89,6 +89,12 @@ struct MonteCarloConfig {
   // variance (count^2 / 12) that the filter's R assumes.
   enum class EncoderReading { kTruncating, kWhite };
   EncoderReading encoder_reading = EncoderReading::kTruncating;
+  // The table's shaft position error (nav/stepper_position_error.hpp). kNone: the shaft is at
+  // the commanded angle. kStepper: each unit's motor has its own error, drawn from its own seed
+  // stream (the other draws stay paired), within the catalogue's stop position accuracy; the
+  // encoder and the IMU both turn with the true shaft.
+  enum class TablePositionError { kNone, kStepper };
+  TablePositionError table_position_error = TablePositionError::kNone;
   // R-IDA + magnetometer survey (ZUPT stays gyro-only: at rest the hard iron cannot be told
   // from the field). The true field is the lab field of thesis_experiment_config; the
   // navigator's reference is the truth plus an error drawn from the model's uncertainty.

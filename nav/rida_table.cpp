@@ -167,10 +167,15 @@ RidaTable::Kinematics RidaTable::kinematics(double time_s) const {
 }
 
 double RidaTable::angle_rad(double time_s) const {
-  return kinematics(time_s).angle;
+  const Kinematics k = kinematics(time_s);
+  return k.angle + config_.position_error.error_rad(k.angle);
 }
 double RidaTable::rate_radps(double time_s) const {
-  return kinematics(time_s).rate;
+  const Kinematics k = kinematics(time_s);
+  return k.rate * (1.0 + config_.position_error.at(k.angle).slope);
+}
+double RidaTable::commanded_angle_rad(double time_s) const {
+  return kinematics(time_s).angle;
 }
 
 std::int64_t RidaTable::microstep_count(double time_s) const {
@@ -215,7 +220,28 @@ TableTruth spin_truth(const SpinFrame& f, double time_s, double angle_rad, doubl
 
 TableTruth RidaTable::truth(double time_s) const {
   const Kinematics k = kinematics(time_s);
-  TableTruth out = spin_truth(frame_, time_s, k.angle, k.rate, k.accel);
+  TableTruth out;
+  if (config_.position_error.empty()) {
+    out = spin_truth(frame_, time_s, k.angle, k.rate, k.accel);
+  } else {
+    const StepperPositionError::Value e = config_.position_error.at(k.angle);
+    out = spin_truth(frame_, time_s, k.angle + e.error_rad, k.rate * (1.0 + e.slope),
+                     k.accel * (1.0 + e.slope) + k.rate * k.rate * e.curvature);
+  }
+  out.microstep_count = std::llround(k.angle / microstep_rad_);
+  return out;
+}
+
+TableTruth RidaTable::truth_over_interval(double time_s, double interval_s) const {
+  if (config_.position_error.empty()) return truth(time_s);
+  if (!(interval_s > 0.0)) {
+    throw std::invalid_argument("rida_table: truth_over_interval needs interval_s > 0");
+  }
+  const Kinematics k = kinematics(time_s);
+  const double e_now = config_.position_error.error_rad(k.angle);
+  const double e_before = config_.position_error.error_rad(kinematics(time_s - interval_s).angle);
+  TableTruth out = spin_truth(frame_, time_s, k.angle + e_now,
+                              k.rate + (e_now - e_before) / interval_s, k.accel);
   out.microstep_count = std::llround(k.angle / microstep_rad_);
   return out;
 }

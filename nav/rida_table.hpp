@@ -20,6 +20,16 @@
 // speed ramp at the table's acceleration limit. theta(t) is the smooth ramped motion (the rotor
 // inertia filters the 5 kHz microstep staircase at 281.25 °/s); microstep_count(t) is the
 // controller's integer pulse position, the staircase itself.
+//
+// Optionally the shaft is off the commanded angle by the stepper's position error
+// (nav/stepper_position_error.hpp): true angle = theta_s(t) + e(theta_s(t)), theta_s the smooth
+// profile. Both the encoder (back shaft) and the IMU (on the table, forward shaft) turn with the
+// true shaft. At 281.25 deg/s the error's per-step part is at 312.5 Hz, far above what the IMU
+// samples at 150 Hz; a rate taken at an instant would alias it. A sampled rate sensor reports
+// (near enough: it averages internally over its output interval, and the ADIS16488A and STIM300
+// also give delta angles) the mean rate over its sample interval, so the simulator's samples
+// use truth_over_interval(): the error's rate is its angle increment over the interval (the
+// smooth profile's rate stays the instantaneous one, so nothing changes without the error).
 #pragma once
 
 #include <cstdint>
@@ -27,6 +37,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+#include "nav/stepper_position_error.hpp"
 
 namespace ridanet::nav {
 
@@ -70,13 +82,15 @@ struct RidaTableConfig {
   // Angular acceleration limit of the ramps; 0 = instantaneous rate changes.
   double max_accel_radps2 = 0.0;
   double microstep_rad = 0.0;  // 0 = kStepperMicrostep_deg
+  // The shaft's position error against the commanded angle; empty (default): none.
+  StepperPositionError position_error;
 };
 
 // Everything true about the capsule at one instant.
 struct TableTruth {
   double time_s = 0.0;
-  double angle_rad = 0.0;            // table angle theta (accumulated, not wrapped)
-  double rate_radps = 0.0;           // theta'
+  double angle_rad = 0.0;            // true table angle theta (accumulated, not wrapped)
+  double rate_radps = 0.0;           // theta' (truth_over_interval: its mean over the interval)
   double accel_radps2 = 0.0;         // theta''
   std::int64_t microstep_count = 0;  // controller pulse position
   Eigen::Matrix3d dcm_nb = Eigen::Matrix3d::Identity();
@@ -112,10 +126,19 @@ class RidaTable {
   // too short for its ramps, a zero rate on a move, or a zero rotation axis.
   RidaTable(const RidaTableConfig& config, std::vector<ProfileSegment> profile);
 
+  // The truth at an instant (with a position error: rate theta_s' (1 + e'), acceleration
+  // theta_s'' (1 + e') + theta_s'^2 e'').
   TableTruth truth(double time_s) const;
-  // Kinematics only (cheaper than truth()).
+  // The truth a sample at time_s of a sensor averaging over [time_s - interval_s, time_s]
+  // sees: as truth(time_s), but the position error's rate is its mean over the interval and
+  // its acceleration is left out (the lever-arm terms use the smooth profile's; every R-IDA
+  // configuration here has the IMU on the axis). Equal to truth() without a position error.
+  TableTruth truth_over_interval(double time_s, double interval_s) const;
+  // Kinematics only (cheaper than truth()): the true shaft angle and instantaneous rate.
   double angle_rad(double time_s) const;
   double rate_radps(double time_s) const;
+  // The commanded (smooth profile) angle, without the position error.
+  double commanded_angle_rad(double time_s) const;
   std::int64_t microstep_count(double time_s) const;
 
   double duration_s() const { return segments_.empty() ? 0.0 : segments_.back().end_s; }

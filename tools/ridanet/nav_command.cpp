@@ -73,6 +73,7 @@ struct NavArgs {
   bool scale_from_prior = false;
   bool track_reference_tilt = false;
   std::string encoder_reading = "truncating";
+  std::string table_position_error = "none";
   double table_roll_deg = 0.0;
   double table_pitch_deg = 0.0;
 };
@@ -186,6 +187,13 @@ void run_monte_carlo(const NavArgs& a) {
   } else {
     bad_input("--encoder-reading '" + a.encoder_reading + "': use truncating or white");
   }
+  if (a.table_position_error == "none") {
+    mc.table_position_error = nav::MonteCarloConfig::TablePositionError::kNone;
+  } else if (a.table_position_error == "stepper") {
+    mc.table_position_error = nav::MonteCarloConfig::TablePositionError::kStepper;
+  } else {
+    bad_input("--table-position-error '" + a.table_position_error + "': use none or stepper");
+  }
   if (!(std::abs(a.table_roll_deg) < 90.0) || !(std::abs(a.table_pitch_deg) < 90.0)) {
     bad_input("--table-roll-deg / --table-pitch-deg must be within (-90, 90)");
   }
@@ -213,6 +221,7 @@ void run_monte_carlo(const NavArgs& a) {
     j["gyro_scale_truth"] = mc.scale_from_prior ? "from_prior" : "preset";
     j["reference_tilt"] = mc.track_reference_tilt ? "tracked" : "untracked";
     j["encoder_reading"] = a.encoder_reading;
+    j["table_position_error"] = a.table_position_error;
     j["experiment"] = {{"azimuth_deg", mc.azimuth_deg},
                        {"table_roll_deg", mc.table_roll_deg},
                        {"table_pitch_deg", mc.table_pitch_deg},
@@ -650,6 +659,10 @@ void add_nav_command(CLI::App& app) {
   cmd->add_option("--encoder-reading", args->encoder_reading,
                   "Monte Carlo: R-IDA encoder reading, truncating (the thesis encoder) or white "
                   "(diagnostic: true angle + uniform one-count error per sample)")
+      ->capture_default_str();
+  cmd->add_option("--table-position-error", args->table_position_error,
+                  "Monte Carlo: the table shaft's position error, none or stepper (each unit's "
+                  "motor off its commanded angle within the catalogue's +/-0.05 deg)")
       ->capture_default_str();
   cmd->callback([args] {
     if (!(args->update_interval_s > 0.0)) bad_input("--update-interval-s must be > 0");
