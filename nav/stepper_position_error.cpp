@@ -91,20 +91,26 @@ StepperPositionError::Value StepperPositionError::at(double theta) const {
   return v;
 }
 
+double StepperPositionError::error_rad(double theta) const {
+  if (harmonics_.empty() || theta == 0.0) return 0.0;
+  return raw_sum(harmonics_, std::fmod(theta, kTwoPi)) - offset_rad_;
+}
+
 double StepperPositionError::width_bound_rad() const {
   if (harmonics_.empty()) return 0.0;
-  double lo = 0.0, hi = 0.0, lipschitz = 0.0;
+  double lo = 0.0, hi = 0.0, curvature = 0.0;
   for (const StepperHarmonic& h : harmonics_) {
-    lipschitz += h.per_rev * std::hypot(h.cos_rad, h.sin_rad);
+    curvature += h.per_rev * h.per_rev * std::hypot(h.cos_rad, h.sin_rad);
   }
   for (int i = 0; i < kWidthGridPoints; ++i) {
     const double e = raw_sum(harmonics_, kTwoPi * i / kWidthGridPoints);
     if (i == 0 || e < lo) lo = e;
     if (i == 0 || e > hi) hi = e;
   }
-  // Between grid points the error moves by at most |error'| (half the spacing) from the nearer
-  // point, on the maximum and on the minimum alike.
-  return hi - lo + lipschitz * kTwoPi / kWidthGridPoints;
+  // At an extremum the slope is 0, so the nearest grid point (at most half a spacing s away)
+  // is within max|error''| (s/2)^2 / 2 of it; on the maximum and on the minimum alike.
+  const double half_spacing = 0.5 * kTwoPi / kWidthGridPoints;
+  return hi - lo + curvature * half_spacing * half_spacing;
 }
 
 }  // namespace ridanet::nav

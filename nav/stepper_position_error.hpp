@@ -70,9 +70,10 @@ class StepperPositionError {
   };
   // At commanded shaft angle theta (accumulated, any number of turns).
   Value at(double commanded_angle_rad) const;
-  double error_rad(double commanded_angle_rad) const { return at(commanded_angle_rad).error_rad; }
-  // An upper bound on max - min of the error over a revolution (a grid search plus the
-  // largest change the error can make between grid points).
+  // The error alone (cheaper than at(); exactly 0 at the commanded 0, where a table holds).
+  double error_rad(double commanded_angle_rad) const;
+  // An upper bound on max - min of the error over a revolution: a grid search (64 points per
+  // period of a 400-per-revolution harmonic) plus what the curvature allows between points.
   double width_bound_rad() const;
 
  private:

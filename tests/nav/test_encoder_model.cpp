@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "nav/rida_table.hpp"
+#include "nav/stepper_position_error.hpp"
 
 namespace ridanet::nav {
 namespace {
@@ -110,6 +111,58 @@ TEST(EncoderModel, TruncationUnderTheThesisSpinHasNoErrorAtTheSpinFrequency) {
   EXPECT_GT(mean_sq, d * d / 12.0);  // plus the -d/2 mean
   // ... but none of it is at the spin frequency (white: sqrt(n / 12) d = 2.3 d in magnitude).
   EXPECT_LT(std::hypot(re, im), 1e-9 * d * n);
+}
+
+namespace {
+// The spin-frequency Fourier magnitude of the truncation error over 64 epochs of 0.1 s at the
+// thesis rate (64 epochs = 5 turns: the whole sequence repeats), with the shaft off its
+// commanded angle by `error`, in counts (x epochs).
+double spin_component_counts(const StepperPositionError& error) {
+  const EncoderModel e;
+  const double d = e.count_interval_rad();
+  const double w = kRidaRate_dps * kDeg;
+  const int n = 64;
+  const double spin_per_epoch = w * 0.1 / (2.0 * std::numbers::pi);
+  double re = 0.0, im = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double commanded = w * 0.1 * k;
+    const double shaft = commanded + error.error_rad(commanded) + 0.3 * d;
+    const double err = e.angle_from_counts(e.counts(shaft)) - shaft;
+    const double phase = 2.0 * std::numbers::pi * spin_per_epoch * k;
+    re += err * std::cos(phase);
+    im += err * std::sin(phase);
+  }
+  return std::hypot(re, im) / d;
+}
+}  // namespace
+
+// With the stepper's position error (nav/stepper_position_error.hpp) the encoder reads a shaft
+// whose angle at the epochs is no longer 390.625 counts apart: its once-per-revolution part
+// moves the truncation's 8-epoch pattern at the spin frequency, and the error gains a component
+// there -- the frequency at which the x/y gyro bias shows through the tilted residual axis.
+// The per-step parts (100, 200, 400 per revolution) do not: at 5000 microsteps/s they advance
+// by 13/16, 5/8 and 1/4 of a cycle per epoch, periodic with the truncation, so the error stays
+// off the spin frequency (docs/nav-results.md, branch stepper).
+TEST(EncoderModel, TruncationUnderAStepperPositionErrorHasErrorAtTheSpinFrequency) {
+  const double quarter_spec = 0.25 * kStepperStopPositionAccuracy_deg * kDeg;
+  const double none = spin_component_counts(StepperPositionError());
+  EXPECT_LT(none, 1e-9 * 64);
+  const double per_rev =
+      spin_component_counts(StepperPositionError({{1, quarter_spec, quarter_spec}}));
+  RecordProperty("per_rev_counts", std::to_string(per_rev));
+  // White: sqrt(64 / 12) = 2.3 counts.
+  EXPECT_GT(per_rev, 0.3) << "once per revolution";
+  const double per_step = spin_component_counts(StepperPositionError(
+      {{100, quarter_spec, 0.0}, {200, 0.0, quarter_spec}, {400, quarter_spec, quarter_spec}}));
+  EXPECT_LT(per_step, 1e-9 * 64) << "per step only";
+  // A drawn unit has all of them, so the component is there.
+  int with_component = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const double c = spin_component_counts(StepperPositionError::draw(seed));
+    RecordProperty("drawn_" + std::to_string(seed), std::to_string(c));
+    if (c > 0.05) ++with_component;
+  }
+  EXPECT_GE(with_component, 8);
 }
 
 }  // namespace ridanet::nav

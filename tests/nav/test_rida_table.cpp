@@ -209,5 +209,58 @@ TEST(RidaTable, LeverArmAddsCentripetalAcceleration) {
   EXPECT_NEAR(extra.y(), 0.0, 1e-4);
 }
 
+// The stepper's position error (nav/stepper_position_error.hpp) moves the true shaft, not the
+// controller's pulse count; the truth's rate is the closed-form derivative, and a sample's rate
+// (truth_over_interval) is the shaft's mean rate over the sample interval, so that summing the
+// samples' rates gives the true angle at every sample however fast the error ripples (a rate at
+// the instant would alias the 312.5 Hz per-step part at 150 Hz).
+TEST(RidaTable, ShaftPositionErrorMovesTheTrueAngleAndTheSampledRateIntegratesToIt) {
+  const double rate = kRidaRate_dps * kDeg;
+  const double a1 = 0.02 * kDeg, a400 = 0.01 * kDeg;  // within the catalogue's 0.05 deg
+  RidaTableConfig c = lab_config(70.0);
+  c.position_error = StepperPositionError({{1, 0.0, a1}, {400, a400, 0.0}});
+  const std::vector<ProfileSegment> profile = {ProfileSegment::hold(1.0),
+                                               ProfileSegment::run(rate, 10.0)};
+  const RidaTable table(c, profile);
+  const RidaTable smooth(lab_config(70.0), profile);
+  for (const double t : {0.5, 1.37, 6.02, 10.9}) {
+    const double th = smooth.angle_rad(t);
+    const double err = a1 * std::sin(th) + a400 * (std::cos(400.0 * th) - 1.0);
+    EXPECT_NEAR(table.angle_rad(t), th + err, 1e-12) << t;
+    EXPECT_NEAR(table.commanded_angle_rad(t), th, 1e-15);
+    EXPECT_EQ(table.microstep_count(t), smooth.microstep_count(t));
+    const double w = smooth.rate_radps(t);
+    const double slope = a1 * std::cos(th) - 400.0 * a400 * std::sin(400.0 * th);
+    EXPECT_NEAR(table.truth(t).rate_radps, w * (1.0 + slope), 1e-9) << t;
+    const Eigen::Matrix3d expect_dcm =
+        dcm_nb_from_roll_pitch_azimuth(0.0, 0.0, 70.0 * kDeg) *
+        Eigen::AngleAxisd(th + err, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    EXPECT_LT((table.truth(t).dcm_nb - expect_dcm).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  // 150 Hz samples: the sum of rate x dt reproduces the true angle (to rounding), while the
+  // instantaneous rates, sampled, miss it by up to the ripple's amplitude.
+  const double dt = 1.0 / 150.0;
+  double sampled = 0.0, instant = 0.0, worst_sampled = 0.0, worst_instant = 0.0;
+  const int k0 = 160;  // inside the run: the constant rate's share is then exact
+  const double angle0 = table.angle_rad(k0 * dt);
+  for (int k = k0 + 1; k <= 1640; ++k) {
+    const double t = k * dt;
+    sampled += table.truth_over_interval(t, dt).gyro_radps.z() * dt;
+    instant += table.truth(t).gyro_radps.z() * dt;
+    // Less the Earth rate's share (the same in both).
+    const double earth = (table.truth(t).dcm_nb.transpose() * table.earth_rate_n()).z() * dt;
+    sampled -= earth;
+    instant -= earth;
+    worst_sampled = std::max(worst_sampled, std::abs(sampled - (table.angle_rad(t) - angle0)));
+    worst_instant = std::max(worst_instant, std::abs(instant - (table.angle_rad(t) - angle0)));
+  }
+  EXPECT_LT(worst_sampled, 1e-9);
+  EXPECT_GT(worst_instant, 0.5 * a400);
+  // Without an error the sample is the instant's truth.
+  const TableTruth plain = smooth.truth_over_interval(3.0, dt);
+  EXPECT_EQ(plain.gyro_radps, smooth.truth(3.0).gyro_radps);
+  EXPECT_EQ(plain.angle_rad, smooth.truth(3.0).angle_rad);
+}
+
 }  // namespace
 }  // namespace ridanet::nav

@@ -143,6 +143,27 @@ TEST(NavCommand, MonteCarloTracksTheReferenceTiltAndTakesTheEncoderReading) {
   EXPECT_NE(bad.err.find("--encoder-reading"), std::string::npos) << bad.err;
 }
 
+// --table-position-error reaches the Monte Carlo (the JSON echoes it and the R-IDA runs change;
+// the ZUPT stop, held at the commanded 0 where the error is 0, does not), and a bad value is
+// refused naming the flag.
+TEST(NavCommand, MonteCarloTakesTheTablePositionError) {
+  const std::string base = "--monte-carlo --runs 1 --imu adis16488a --json --seed 3";
+  const RunResult plain = run(base);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const nlohmann::json p = nlohmann::json::parse(plain.out);
+  EXPECT_EQ(p["table_position_error"], "none");
+  const RunResult r = run(base + " --table-position-error stepper");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["table_position_error"], "stepper");
+  EXPECT_NE(j["rida_per_state_nees"]["spin_reference"], p["rida_per_state_nees"]["spin_reference"]);
+  EXPECT_EQ(j["zupt_per_state_nees"], p["zupt_per_state_nees"]);
+  const RunResult bad = run(base + " --table-position-error wobbly");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--table-position-error"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("none or stepper"), std::string::npos) << bad.err;
+}
+
 TEST(NavCommand, MonteCarloRejectsUnknownImu) {
   const RunResult r = run("--monte-carlo --runs 1 --imu gyro9000 --json");
   EXPECT_EQ(r.exit_code, 2);
