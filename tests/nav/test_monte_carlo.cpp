@@ -526,3 +526,54 @@ TEST(MonteCarlo, UntrackedReferenceTiltOverclaimsTheLevellingGroupWithAWhiteEnco
   EXPECT_GT(group, band.high) << "levelling group NEES " << group << " (band " << band.low << ", "
                               << band.high << ")";
 }
+
+namespace {
+double levelling_group_nees(const MonteCarloResult& r) {
+  double group = 0.0;
+  for (const int i : kLevellingGroup) group += r.rida.nees.mean(i) / std::size(kLevellingGroup);
+  return group;
+}
+}  // namespace
+
+// The stepper's shaft position error in the truth (nav/stepper_position_error.hpp), read by a
+// white encoder: the filter, tilt tracked, stays consistent -- the truth's sampled rate (the
+// ripple's mean over each sample interval) creates no error the filter does not model. The
+// truncating counterpart is the next test.
+TEST(MonteCarlo, StepperPositionErrorIsConsistentWithAWhiteEncoderReading) {
+  const MonteCarloResult r = expect_every_state_in_band(
+      "adis16488a", kReadingRuns, kReadingSeed,
+      {{AidingMethod::kZupt, kGyroScaleZ, kGyroScaleUnobservable},
+       {AidingMethod::kZupt, kAccelBias + 2,
+        "vertical channel: the estimated tilt couples db_h into db_z to first order, the true "
+        "coupling is second order (0.52 over 200 runs; docs/nav-results.md item 7)"}},
+      [](MonteCarloConfig& c) {
+        white_reading(c, true);
+        c.table_position_error = MonteCarloConfig::TablePositionError::kStepper;
+      });
+  const double group = levelling_group_nees(r);
+  const NeesBand band = nees_band_95(kReadingRuns);
+  RecordProperty("group_nees", std::to_string(group));
+  EXPECT_TRUE(band.contains(group))
+      << "levelling group NEES " << group << " outside [" << band.low << ", " << band.high << "]";
+}
+
+// The same units read by the thesis' truncating encoder: the stepper error's once-per-revolution
+// part gives each unit's truncation error a fixed component at the spin frequency
+// (EncoderModel.TruncationUnderAStepperPositionErrorHasErrorAtTheSpinFrequency), which the
+// filter takes for an x/y gyro bias seen through the tilted residual axis: the levelling group
+// is over-confident (docs/nav-results.md, branch stepper: 1.6-2.2 over 200 runs tracked).
+TEST(MonteCarlo, StepperPositionErrorMakesTheTruncatingReadingOverclaimTheLevellingGroup) {
+  MonteCarloConfig c;
+  c.preset = imu_preset_by_name("adis16488a");
+  c.runs = kReadingRuns;
+  c.seed = kReadingSeed;
+  c.thesis_metric_runs = 0;
+  c.track_reference_tilt = true;
+  c.table_position_error = MonteCarloConfig::TablePositionError::kStepper;
+  const MonteCarloResult r = run_thesis_monte_carlo(c);
+  const double group = levelling_group_nees(r);
+  const NeesBand band = nees_band_95(kReadingRuns);
+  RecordProperty("group_nees", std::to_string(group));
+  EXPECT_GT(group, band.high) << "levelling group NEES " << group << " (band " << band.low << ", "
+                              << band.high << ")";
+}
