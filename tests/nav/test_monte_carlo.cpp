@@ -485,6 +485,14 @@ void white_reading(MonteCarloConfig& c, bool track_tilt) {
 }
 }  // namespace
 
+namespace {
+double levelling_group_nees(const MonteCarloResult& r) {
+  double group = 0.0;
+  for (const int i : kLevellingGroup) group += r.rida.nees.mean(i) / std::size(kLevellingGroup);
+  return group;
+}
+}  // namespace
+
 // With the encoder's error what the filter's R says (white, one count / sqrt(12)), the reference
 // tilt tracked as two states keeps every state in band -- the levelling group included, whose
 // x/y gyro bias the encoder sees through the tilt of the residual's axis (docs/nav-results.md,
@@ -499,8 +507,7 @@ TEST(MonteCarlo, TrackedReferenceTiltIsConsistentWithAWhiteEncoderReading) {
       [](MonteCarloConfig& c) { white_reading(c, true); });
   // The group's mean, one statistic, in the single-state band (the Bonferroni band of 30 states
   // is wide enough to pass the untracked model's 2.1 on some states).
-  double group = 0.0;
-  for (const int i : kLevellingGroup) group += r.rida.nees.mean(i) / std::size(kLevellingGroup);
+  const double group = levelling_group_nees(r);
   const NeesBand band = nees_band_95(kReadingRuns);
   RecordProperty("group_nees", std::to_string(group));
   EXPECT_TRUE(band.contains(group))
@@ -519,21 +526,12 @@ TEST(MonteCarlo, UntrackedReferenceTiltOverclaimsTheLevellingGroupWithAWhiteEnco
   c.thesis_metric_runs = 0;
   white_reading(c, false);
   const MonteCarloResult r = run_thesis_monte_carlo(c);
-  double group = 0.0;
-  for (const int i : kLevellingGroup) group += r.rida.nees.mean(i) / std::size(kLevellingGroup);
+  const double group = levelling_group_nees(r);
   const NeesBand band = nees_band_95(kReadingRuns);
   RecordProperty("group_nees", std::to_string(group));
   EXPECT_GT(group, band.high) << "levelling group NEES " << group << " (band " << band.low << ", "
                               << band.high << ")";
 }
-
-namespace {
-double levelling_group_nees(const MonteCarloResult& r) {
-  double group = 0.0;
-  for (const int i : kLevellingGroup) group += r.rida.nees.mean(i) / std::size(kLevellingGroup);
-  return group;
-}
-}  // namespace
 
 // The stepper's shaft position error in the truth (nav/stepper_position_error.hpp), read by a
 // white encoder: the filter, tilt tracked, stays consistent -- the truth's sampled rate (the
