@@ -111,14 +111,15 @@ void ConservativeStation::end_void(NeighbourView& v) const {
   v.silent_through_ns = std::max(v.silent_through_ns, void_horizon());
 }
 
-void ConservativeStation::on_promise(const PromiseMessage& m) {
+void ConservativeStation::on_promise(PromiseMessage m) {
   NeighbourView* v = find(m.station);
   if (!v) return;
   end_void(*v);
   v->present = true;
   v->promised = true;
-  v->last = m;
-  index_inputs(*v, m.station);
+  const int k = m.station;
+  v->last = std::move(m);
+  index_inputs(*v, k);
   touch();
 }
 

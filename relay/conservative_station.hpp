@@ -112,7 +112,7 @@ class ConservativeStation {
   // Handing it in would be a reception, and an ACK or a forward, in the station's decided past
   // or under its promise: a broken promise of its own.
   void on_frame(const AirFrame& frame);
-  void on_promise(const PromiseMessage& m);
+  void on_promise(PromiseMessage m);  // by value: the transport's copy is moved in
   // A neighbour the transport knows to exist (discovered), or no longer (liveliness lost:
   // its promise is void from then on; `now_ns` is the model time this happens at).
   void set_present(int neighbour, bool present, TimeNs now_ns);

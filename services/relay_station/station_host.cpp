@@ -357,7 +357,7 @@ struct StationHost::Impl {
     auto& s = *h.sync;
     for (auto& heard : h.air->take_heard()) {
       if (heard.frame) s.on_frame(*heard.frame);
-      s.on_promise(heard.promise);
+      s.on_promise(std::move(heard.promise));
     }
     for (auto [idx, up] : h.liveliness) s.set_present(idx, up, std::min(pace, s.end_ns()));
     h.liveliness.clear();
