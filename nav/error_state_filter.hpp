@@ -16,6 +16,8 @@
 // cannot belong to the model (a corrupted packet must not poison the state).
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 #include "nav/state_index.hpp"
@@ -55,6 +57,20 @@ struct FilterNoise {
   bool has_gyro_drift() const { return gyro_drift_sigma_radps > 0.0 && gyro_drift_tau_s > 0.0; }
   bool has_accel_drift() const { return accel_drift_sigma_mps2 > 0.0 && accel_drift_tau_s > 0.0; }
 };
+
+// The estimate of a gyro bias the filter models as a Gauss-Markov drift (the axes of
+// FilterNoise::gyro_gauss_markov_axes, gyro_bias_tau_s > 0) decays over dt as the drift does on
+// average, b_est e^(-dt/tau): only then is the error b - b_est the -x/tau process the bias
+// state's transition claims (a held estimate adds -b_est/tau to it, a drift the filter never
+// allows for). The other axes' estimates are random constants and are held.
+inline void decay_gauss_markov_gyro_bias(Eigen::Vector3d& gyro_bias_est, const FilterNoise& n,
+                                         double dt_s) {
+  if (!(n.gyro_bias_tau_s > 0.0)) return;
+  const double phi = std::exp(-dt_s / n.gyro_bias_tau_s);
+  for (int k = 0; k < 3; ++k) {
+    if (n.gyro_gauss_markov_axes(k) > 0.0) gyro_bias_est(k) *= phi;
+  }
+}
 
 // Initial 1-sigma of each state. Defaults: thesis Table 2.1 (velocity 0.2 m/s, pitch/roll 1 deg,
 // azimuth 2 deg, accelerometer bias 30 mg, gyro drift 30 deg/h); spin-axis scale factor 1 %

@@ -162,6 +162,9 @@ bool Navigator::push(const ImuMeasurement& m, std::optional<double> encoder_angl
   // filter's drift states assume of the nominal (error = truth - estimate stays Gauss-Markov).
   gyro_drift_ *= gauss_markov_transition(dt, config_.noise.gyro_drift_tau_s);
   accel_drift_ *= gauss_markov_transition(dt, config_.noise.accel_drift_tau_s);
+  // Likewise a gyro bias the filter models as a Gauss-Markov drift (gyro_gauss_markov_axes):
+  // its error state evolves as -x / tau only if the estimate decays with the drift.
+  decay_gauss_markov_gyro_bias(gyro_bias_, config_.noise, dt);
 
   const Eigen::Matrix3d c_nb = mech_->state().q_nb.toRotationMatrix();
   // At a stop (every mode but free inertial) the tool is at rest. Under R-IDA the rotation makes

@@ -554,6 +554,7 @@ OnlineStep OnlineNavigator::push(const OnlineSample& s) {
   const double drift_dt = t + (gap && have_prev_ ? gap_s : 0.0);
   gyro_drift_ *= gauss_markov_transition(drift_dt, config_.noise.gyro_drift_tau_s);
   accel_drift_ *= gauss_markov_transition(drift_dt, config_.noise.accel_drift_tau_s);
+  decay_gauss_markov_gyro_bias(gyro_bias_, config_.noise, drift_dt);
   const NavState& st = mech_->state();
   stop_lin_.predict(filter_, stopped, st);
   if (gap) {

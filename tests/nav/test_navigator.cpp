@@ -20,6 +20,7 @@
 #include "nav/consistency.hpp"
 #include "nav/encoder_model.hpp"
 #include "nav/imu_error_model.hpp"
+#include "nav/imu_preset.hpp"
 #include "nav/imu_simulator.hpp"
 #include "nav/monte_carlo.hpp"
 #include "nav/navigator.hpp"
@@ -264,6 +265,72 @@ TEST(Navigator, OutageIsPredictionOnly) {
   EXPECT_EQ(epochs.back().mode, NavMode::kZupt);
   // 300 epochs in 30 s, 150 of them in the outage: 150 ZUPTs (+-1 at the edges).
   EXPECT_NEAR(static_cast<double>(nav.counters().updates_accepted), 150.0, 2.0);
+}
+
+namespace {
+// Static and level with a constant x gyro bias: ZUPTs for 60 s let the filter learn it, then a
+// 60 s outage (prediction only). Returns the x bias estimate at the last epoch before the
+// outage and at the last epoch inside it, with their times.
+struct BiasThroughOutage {
+  double before_radps = 0.0, after_radps = 0.0, before_s = 0.0, after_s = 0.0;
+};
+BiasThroughOutage bias_estimate_through_outage(const FilterNoise& noise) {
+  const double lat = kLat, w = 7.292115e-5;
+  NavigatorConfig cfg;
+  cfg.method = AidingMethod::kZupt;
+  cfg.lat_rad = lat;
+  cfg.height_m = kHeight;
+  cfg.alignment_s = 0.0;
+  cfg.initial_q_nb = Eigen::Quaterniond::Identity();
+  cfg.noise = noise;
+  cfg.outages = {{60.0, 120.0}};
+  Navigator nav(cfg);
+  BiasThroughOutage r;
+  nav.on_epoch = [&r](const NavOutput& o) {
+    if (o.time_s < 60.0) {
+      r.before_radps = o.gyro_bias_radps.x();
+      r.before_s = o.time_s;
+    } else if (o.time_s < 120.0) {
+      r.after_radps = o.gyro_bias_radps.x();
+      r.after_s = o.time_s;
+    }
+  };
+  ImuMeasurement m;
+  constexpr double kBias_radps = 5.0 * kDeg / 3600.0;  // 5 deg/h, far above the STIM300's drift
+  m.gyro_radps = Eigen::Vector3d(w * std::cos(lat) + kBias_radps, 0.0, -w * std::sin(lat));
+  m.accel_mps2 = Eigen::Vector3d(0.0, 0.0, -9.8107);
+  for (int k = 0; k <= 150 * 120; ++k) {
+    m.time_s = k / 150.0;
+    nav.push(m);
+  }
+  return r;
+}
+}  // namespace
+
+TEST(Navigator, GaussMarkovGyroBiasEstimateDecaysAsTheDriftThroughAnOutage) {
+  // A gyro bias the filter models as a first-order Gauss-Markov drift (the STIM300 at a still
+  // stop: no repeatability term, all three axes) has the conditional mean E[b(t) | b(0)] =
+  // b(0) e^(-t/tau) (Gelb, Applied Optimal Estimation, 1974, Table 3.8-1). The filter's bias
+  // state propagates its error as that process, so the estimate must decay with it: through a
+  // prediction-only outage the estimate falls by e^(-60/tau). A held estimate adds -b_est/tau
+  // to the error, unmodelled (30-minute R-IDA stop: gyro_bias_z NEES 1.70 / 1.81 over 50 runs).
+  const FilterNoise stim =
+      filter_noise_for(imu_error_params(imu_preset_by_name("stim300")), 1.0 / 150.0, false);
+  ASSERT_EQ(stim.gyro_gauss_markov_axes, Eigen::Vector3d::Ones());
+  ASSERT_EQ(stim.gyro_bias_tau_s, 100.0);
+  const BiasThroughOutage gm = bias_estimate_through_outage(stim);
+  ASSERT_GT(std::abs(gm.before_radps), 1e-6);  // the ZUPTs have learnt a bias to decay
+  EXPECT_GT(gm.after_s - gm.before_s, 59.0);
+  EXPECT_NEAR(gm.after_radps / gm.before_radps, std::exp(-(gm.after_s - gm.before_s) / 100.0),
+              1e-9);
+  // A random-constant bias (the ADIS16488A: 0.2 deg/s repeatability, no Gauss-Markov axis) is
+  // held: its conditional mean is its value.
+  const FilterNoise adis =
+      filter_noise_for(imu_error_params(imu_preset_by_name("adis16488a")), 1.0 / 150.0, false);
+  ASSERT_EQ(adis.gyro_gauss_markov_axes, Eigen::Vector3d::Zero());
+  const BiasThroughOutage rc = bias_estimate_through_outage(adis);
+  ASSERT_GT(std::abs(rc.before_radps), 1e-6);
+  EXPECT_EQ(rc.after_radps, rc.before_radps);
 }
 
 namespace ridanet::nav {
