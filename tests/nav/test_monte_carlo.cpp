@@ -334,6 +334,47 @@ TEST(MonteCarlo, APureLongDriftAxisIsModelledAsGaussMarkov) {
   EXPECT_EQ(adis.gyro_bias_tau_s, 0.0);
 }
 
+TEST(MonteCarlo, GaussMarkovBiasAxesAreInBandOverAStopOfManyCorrelationTimes) {
+  // A gyro bias that is a Gauss-Markov drift alone (the STIM300's: no repeatability term) is
+  // modelled as that drift, and its estimate must decay with it (e^(-dt/tau)): held, the error
+  // gains -b_est/tau, which the state's transition never allows for, and where the encoder sees
+  // bias and spin-axis scale together (b + s w at one rate) the scale takes the lag. The
+  // STIM300 shows it over 30 minutes (18 tau: R-IDA gyro_bias_z 1.70 / 1.81, gyro_scale_z 1.19 /
+  // 1.34 over 50 runs; docs/nav-results.md, branch gbz); the same unit with a 2 deg/h, 30 s
+  // drift shows it over a 400 s stop (13 tau) in a few seconds. Band from chi-square
+  // (Bonferroni for the states tested together).
+  constexpr int kRuns = 24;
+  MonteCarloConfig c;
+  c.preset = imu_preset_by_name("stim300");
+  c.preset.gyro_bias_instability_dph = 2.0;
+  c.preset.gyro_correlation_time_s = 30.0;
+  c.rotate_s = 400.0;
+  c.runs = kRuns;
+  c.seed = 41;
+  c.thesis_metric_runs = 0;
+  const MonteCarloResult r = run_thesis_monte_carlo(c);
+  ASSERT_EQ(filter_noise_for(imu_error_params(c.preset), 1.0 / 150.0).gyro_gauss_markov_axes,
+            Eigen::Vector3d(0.0, 0.0, 1.0));
+  struct Case {
+    const MethodSummary* s;
+    const char* method;
+    int index;
+  };
+  const std::vector<Case> cases = {{&r.rida, "rida", kGyroBias + 2},
+                                   {&r.rida, "rida", kGyroScaleZ},
+                                   {&r.zupt, "zupt", kGyroBias + 0},
+                                   {&r.zupt, "zupt", kGyroBias + 1},
+                                   {&r.zupt, "zupt", kAttitude + 2}};
+  const NeesBand band = nees_band(kRuns, 1, bonferroni_z(0.05, static_cast<int>(cases.size())));
+  RecordProperty("band", std::to_string(band.low) + " " + std::to_string(band.high));
+  for (const Case& k : cases) {
+    ASSERT_TRUE(k.s->nees.used(k.index)) << state_name(k.index);
+    EXPECT_TRUE(band.contains(k.s->nees.mean(k.index)))
+        << k.method << " " << state_name(k.index) << ": " << k.s->nees.mean(k.index) << " outside ["
+        << band.low << ", " << band.high << "]";
+  }
+}
+
 TEST(MonteCarlo, ZuptVerticalBiasIsHalfItsNeesOnALevelTableAndInBandOnAnInclinedOne) {
   // At a ZUPT stop the vertical channel sees d . db_a + g |eps_h|^2 / 2, d the levelled down
   // direction in body axes. On the thesis' level table d's horizontal part is levelling error
