@@ -215,6 +215,27 @@ TEST(MonteCarlo, EveryStateNeesIsInItsBandForMemsense) {
                                "vertical channel, as for the ADIS16488A (0.49 over 200 runs)"}});
 }
 
+namespace {
+// One state of one method's summary, for the tests that check a chosen set of states.
+struct Case {
+  const MethodSummary* s;
+  const char* method;
+  int index;
+};
+// Each state's mean NEES in the chi-square band for `runs`, Bonferroni over the set.
+void expect_cases_in_band(const std::vector<Case>& cases, int runs) {
+  const NeesBand band = nees_band(runs, 1, bonferroni_z(0.05, static_cast<int>(cases.size())));
+  ::testing::Test::RecordProperty("band",
+                                  std::to_string(band.low) + " " + std::to_string(band.high));
+  for (const Case& k : cases) {
+    ASSERT_TRUE(k.s->nees.used(k.index)) << state_name(k.index);
+    EXPECT_TRUE(band.contains(k.s->nees.mean(k.index)))
+        << k.method << " " << state_name(k.index) << ": " << k.s->nees.mean(k.index) << " outside ["
+        << band.low << ", " << band.high << "]";
+  }
+}
+}  // namespace
+
 TEST(MonteCarlo, MemsenseVelocityAndTiltAreConsistentWithDriftStates) {
   // The states the folded drifts left under-confident (200 runs before: velocity 0.50-0.74,
   // R-IDA tilt 0.27-0.42; nav-trust section 5), and the drift states themselves, against the
@@ -227,11 +248,6 @@ TEST(MonteCarlo, MemsenseVelocityAndTiltAreConsistentWithDriftStates) {
   c.seed = 24;
   c.thesis_metric_runs = 0;
   const MonteCarloResult r = run_thesis_monte_carlo(c);
-  struct Case {
-    const MethodSummary* s;
-    const char* method;
-    int index;
-  };
   std::vector<Case> cases;
   for (int k = 0; k < 3; ++k) {
     cases.push_back({&r.rida, "rida", kVelocity + k});
@@ -241,14 +257,7 @@ TEST(MonteCarlo, MemsenseVelocityAndTiltAreConsistentWithDriftStates) {
   }
   cases.push_back({&r.rida, "rida", kAttitude + 0});
   cases.push_back({&r.rida, "rida", kAttitude + 1});
-  const NeesBand band = nees_band(kRuns, 1, bonferroni_z(0.05, static_cast<int>(cases.size())));
-  RecordProperty("band", std::to_string(band.low) + " " + std::to_string(band.high));
-  for (const Case& k : cases) {
-    ASSERT_TRUE(k.s->nees.used(k.index)) << state_name(k.index);
-    EXPECT_TRUE(band.contains(k.s->nees.mean(k.index)))
-        << k.method << " " << state_name(k.index) << ": " << k.s->nees.mean(k.index) << " outside ["
-        << band.low << ", " << band.high << "]";
-  }
+  expect_cases_in_band(cases, kRuns);
 }
 
 TEST(MonteCarlo, SpinAxisScaleDrawnFromItsPriorIsInBandWithoutTheSpinUpOutage) {
@@ -355,24 +364,12 @@ TEST(MonteCarlo, GaussMarkovBiasAxesAreInBandOverAStopOfManyCorrelationTimes) {
   const MonteCarloResult r = run_thesis_monte_carlo(c);
   ASSERT_EQ(filter_noise_for(imu_error_params(c.preset), 1.0 / 150.0).gyro_gauss_markov_axes,
             Eigen::Vector3d(0.0, 0.0, 1.0));
-  struct Case {
-    const MethodSummary* s;
-    const char* method;
-    int index;
-  };
   const std::vector<Case> cases = {{&r.rida, "rida", kGyroBias + 2},
                                    {&r.rida, "rida", kGyroScaleZ},
                                    {&r.zupt, "zupt", kGyroBias + 0},
                                    {&r.zupt, "zupt", kGyroBias + 1},
                                    {&r.zupt, "zupt", kAttitude + 2}};
-  const NeesBand band = nees_band(kRuns, 1, bonferroni_z(0.05, static_cast<int>(cases.size())));
-  RecordProperty("band", std::to_string(band.low) + " " + std::to_string(band.high));
-  for (const Case& k : cases) {
-    ASSERT_TRUE(k.s->nees.used(k.index)) << state_name(k.index);
-    EXPECT_TRUE(band.contains(k.s->nees.mean(k.index)))
-        << k.method << " " << state_name(k.index) << ": " << k.s->nees.mean(k.index) << " outside ["
-        << band.low << ", " << band.high << "]";
-  }
+  expect_cases_in_band(cases, kRuns);
 }
 
 TEST(MonteCarlo, ZuptVerticalBiasIsHalfItsNeesOnALevelTableAndInBandOnAnInclinedOne) {
