@@ -206,7 +206,7 @@ void ErrorStateFilter::predict_about(const Eigen::Vector3d& w_in, const Eigen::V
     qc(kAttitude + k) = ng2;
     qc(kAccelBias + k) = qa + qa_rw;
     qc(kGyroBias + k) =
-        noise_.gyro_bias_tau_s > 0.0 && noise_.gyro_gauss_markov_axes(k) > 0.0 ? qg : qg + qg_rw;
+        noise_.gyro_bias_tau_s > 0.0 && noise_.gyro_gauss_markov_axes(k) > 0.0 ? qg : qg_rw;
     // Drift: white density 2 sigma^2 / tau (stationary variance sigma^2).
     if (gyro_drift) {
       qc(kGyroDrift + k) = 2.0 * noise_.gyro_drift_sigma_radps * noise_.gyro_drift_sigma_radps /

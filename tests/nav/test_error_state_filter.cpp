@@ -150,6 +150,33 @@ FilterNoise memsense_like_drifts() {
 }
 }  // namespace
 
+// A preset whose long drift is the whole bias on some axes and rides on a constant on others
+// (the STIM300 under spin: z Gauss-Markov, x/y a constant misalignment term plus the drift as a
+// random walk of density 2 sigma^2 / tau, monte_carlo.cpp filter_noise_for). Each axis gets its
+// own model's noise once: the constant-plus-walk axes grow by 2 sigma^2 / tau per second, not
+// by that plus the Gauss-Markov density (they had both until 2026-12-24).
+TEST(ErrorStateFilter, ConstantPlusWalkAxesGetTheWalkAloneBesideGaussMarkovOnes) {
+  FilterNoise n;
+  n.gyro_bias_sigma_radps = 0.81 * 3.14159265358979323846 / 180.0 / 3600.0;  // 0.81 deg/h
+  n.gyro_bias_tau_s = 100.0;
+  n.gyro_bias_rw_radps_per_sqrt_s = n.gyro_bias_sigma_radps * std::sqrt(2.0 / n.gyro_bias_tau_s);
+  n.gyro_gauss_markov_axes = Eigen::Vector3d(0.0, 0.0, 1.0);
+  InitialSigma s0;
+  s0.gyro_bias_radps = n.gyro_bias_sigma_radps;
+  ErrorStateFilter f(s0, n);
+  f.mutable_p()(kGyroBias, kGyroBias) = 0.0;
+  const double t = 600.0;
+  for (int k = 0; k < 6000; ++k) {
+    f.accumulate(Eigen::Matrix3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.1);
+    f.predict(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  }
+  const double s2 = n.gyro_bias_sigma_radps * n.gyro_bias_sigma_radps;
+  const double walk = 2.0 * s2 / n.gyro_bias_tau_s * t;  // 12 sigma^2
+  EXPECT_NEAR(f.p()(kGyroBias, kGyroBias), walk, 1e-9 * walk);
+  EXPECT_NEAR(f.p()(kGyroBias + 1, kGyroBias + 1), s2 + walk, 1e-9 * walk);
+  EXPECT_NEAR(f.p()(kGyroBias + 2, kGyroBias + 2), s2, 1e-3 * s2);  // stationary
+}
+
 TEST(ErrorStateFilter, DriftStatesFollowTheExactGaussMarkovDiscretisation) {
   const FilterNoise n = memsense_like_drifts();
   ErrorStateFilter f(InitialSigma{}, n);
