@@ -529,6 +529,29 @@ double levelling_group_nees(const MonteCarloResult& r) {
   for (const int i : kLevellingGroup) group += r.rida.nees.mean(i) / std::size(kLevellingGroup);
   return group;
 }
+// The group's mean NEES, one statistic, against the single-state band of the reading tests'
+// runs: inside it, or (the model that over-claims) above it.
+void expect_levelling_group(const MonteCarloResult& r, bool in_band) {
+  const double group = levelling_group_nees(r);
+  const NeesBand band = nees_band_95(kReadingRuns);
+  ::testing::Test::RecordProperty("group_nees", std::to_string(group));
+  if (in_band) {
+    EXPECT_TRUE(band.contains(group))
+        << "levelling group NEES " << group << " outside [" << band.low << ", " << band.high << "]";
+  } else {
+    EXPECT_GT(group, band.high) << "levelling group NEES " << group << " (band " << band.low << ", "
+                                << band.high << ")";
+  }
+}
+// The ADIS16488A units of the reading tests.
+MonteCarloConfig reading_config() {
+  MonteCarloConfig c;
+  c.preset = imu_preset_by_name("adis16488a");
+  c.runs = kReadingRuns;
+  c.seed = kReadingSeed;
+  c.thesis_metric_runs = 0;
+  return c;
+}
 }  // namespace
 
 // With the encoder's error what the filter's R says (white, one count / sqrt(12)), the reference
@@ -545,11 +568,7 @@ TEST(MonteCarlo, TrackedReferenceTiltIsConsistentWithAWhiteEncoderReading) {
       [](MonteCarloConfig& c) { white_reading(c, true); });
   // The group's mean, one statistic, in the single-state band (the Bonferroni band of 30 states
   // is wide enough to pass the untracked model's 2.1 on some states).
-  const double group = levelling_group_nees(r);
-  const NeesBand band = nees_band_95(kReadingRuns);
-  RecordProperty("group_nees", std::to_string(group));
-  EXPECT_TRUE(band.contains(group))
-      << "levelling group NEES " << group << " outside [" << band.low << ", " << band.high << "]";
+  expect_levelling_group(r, /*in_band=*/true);
 }
 
 // The same runs without the tilt states: the residual's second-order term halves the lever the
@@ -557,18 +576,10 @@ TEST(MonteCarlo, TrackedReferenceTiltIsConsistentWithAWhiteEncoderReading) {
 // information the encoder carries and the group is over-confident (1.8-2.6 over 200 runs).
 // Beside the tracked test this isolates the lever: only the model differs.
 TEST(MonteCarlo, UntrackedReferenceTiltOverclaimsTheLevellingGroupWithAWhiteEncoderReading) {
-  MonteCarloConfig c;
-  c.preset = imu_preset_by_name("adis16488a");
-  c.runs = kReadingRuns;
-  c.seed = kReadingSeed;
-  c.thesis_metric_runs = 0;
+  MonteCarloConfig c = reading_config();
   white_reading(c, false);
   const MonteCarloResult r = run_thesis_monte_carlo(c);
-  const double group = levelling_group_nees(r);
-  const NeesBand band = nees_band_95(kReadingRuns);
-  RecordProperty("group_nees", std::to_string(group));
-  EXPECT_GT(group, band.high) << "levelling group NEES " << group << " (band " << band.low << ", "
-                              << band.high << ")";
+  expect_levelling_group(r, /*in_band=*/false);
 }
 
 // The stepper's shaft position error in the truth (nav/stepper_position_error.hpp), read by a
@@ -586,11 +597,7 @@ TEST(MonteCarlo, StepperPositionErrorIsConsistentWithAWhiteEncoderReading) {
         white_reading(c, true);
         c.table_position_error = MonteCarloConfig::TablePositionError::kStepper;
       });
-  const double group = levelling_group_nees(r);
-  const NeesBand band = nees_band_95(kReadingRuns);
-  RecordProperty("group_nees", std::to_string(group));
-  EXPECT_TRUE(band.contains(group))
-      << "levelling group NEES " << group << " outside [" << band.low << ", " << band.high << "]";
+  expect_levelling_group(r, /*in_band=*/true);
 }
 
 // The same units read by the thesis' truncating encoder: the stepper error's once-per-revolution
@@ -599,17 +606,9 @@ TEST(MonteCarlo, StepperPositionErrorIsConsistentWithAWhiteEncoderReading) {
 // filter takes for an x/y gyro bias seen through the tilted residual axis: the levelling group
 // is over-confident (docs/nav-results.md, branch stepper: 1.6-2.2 over 200 runs tracked).
 TEST(MonteCarlo, StepperPositionErrorMakesTheTruncatingReadingOverclaimTheLevellingGroup) {
-  MonteCarloConfig c;
-  c.preset = imu_preset_by_name("adis16488a");
-  c.runs = kReadingRuns;
-  c.seed = kReadingSeed;
-  c.thesis_metric_runs = 0;
+  MonteCarloConfig c = reading_config();
   c.track_reference_tilt = true;
   c.table_position_error = MonteCarloConfig::TablePositionError::kStepper;
   const MonteCarloResult r = run_thesis_monte_carlo(c);
-  const double group = levelling_group_nees(r);
-  const NeesBand band = nees_band_95(kReadingRuns);
-  RecordProperty("group_nees", std::to_string(group));
-  EXPECT_GT(group, band.high) << "levelling group NEES " << group << " (band " << band.low << ", "
-                              << band.high << ")";
+  expect_levelling_group(r, /*in_band=*/false);
 }
