@@ -145,7 +145,7 @@ struct OpenState {
 };
 
 MonteCarloResult expect_every_state_in_band(
-    const char* imu, int runs, std::uint64_t seed, std::initializer_list<OpenState> open,
+    const char* imu, int runs, std::uint64_t seed, const std::vector<OpenState>& open,
     const std::function<void(MonteCarloConfig&)>& change = {}) {
   MonteCarloConfig c;
   c.preset = imu_preset_by_name(imu);
@@ -543,6 +543,12 @@ void expect_levelling_group(const MonteCarloResult& r, bool in_band) {
                                 << band.high << ")";
   }
 }
+// The ADIS16488A's ZUPT states known to be out at 200 runs, open in every reading test.
+const std::vector<OpenState> kReadingZuptOpen = {
+    {AidingMethod::kZupt, kGyroScaleZ, kGyroScaleUnobservable},
+    {AidingMethod::kZupt, kAccelBias + 2,
+     "vertical channel: the estimated tilt couples db_h into db_z to first order, the true "
+     "coupling is second order (0.52 over 200 runs; docs/nav-results.md item 7)"}};
 // The ADIS16488A units of the reading tests.
 MonteCarloConfig reading_config() {
   MonteCarloConfig c;
@@ -559,13 +565,9 @@ MonteCarloConfig reading_config() {
 // x/y gyro bias the encoder sees through the tilt of the residual's axis (docs/nav-results.md,
 // branch reftilt: 0.82-1.14 for the group over 200 runs, seed 1).
 TEST(MonteCarlo, TrackedReferenceTiltIsConsistentWithAWhiteEncoderReading) {
-  const MonteCarloResult r = expect_every_state_in_band(
-      "adis16488a", kReadingRuns, kReadingSeed,
-      {{AidingMethod::kZupt, kGyroScaleZ, kGyroScaleUnobservable},
-       {AidingMethod::kZupt, kAccelBias + 2,
-        "vertical channel: the estimated tilt couples db_h into db_z to first order, the true "
-        "coupling is second order (0.52 over 200 runs; docs/nav-results.md item 7)"}},
-      [](MonteCarloConfig& c) { white_reading(c, true); });
+  const MonteCarloResult r =
+      expect_every_state_in_band("adis16488a", kReadingRuns, kReadingSeed, kReadingZuptOpen,
+                                 [](MonteCarloConfig& c) { white_reading(c, true); });
   // The group's mean, one statistic, in the single-state band (the Bonferroni band of 30 states
   // is wide enough to pass the untracked model's 2.1 on some states).
   expect_levelling_group(r, /*in_band=*/true);
@@ -588,12 +590,7 @@ TEST(MonteCarlo, UntrackedReferenceTiltOverclaimsTheLevellingGroupWithAWhiteEnco
 // truncating counterpart is the next test.
 TEST(MonteCarlo, StepperPositionErrorIsConsistentWithAWhiteEncoderReading) {
   const MonteCarloResult r = expect_every_state_in_band(
-      "adis16488a", kReadingRuns, kReadingSeed,
-      {{AidingMethod::kZupt, kGyroScaleZ, kGyroScaleUnobservable},
-       {AidingMethod::kZupt, kAccelBias + 2,
-        "vertical channel: the estimated tilt couples db_h into db_z to first order, the true "
-        "coupling is second order (0.52 over 200 runs; docs/nav-results.md item 7)"}},
-      [](MonteCarloConfig& c) {
+      "adis16488a", kReadingRuns, kReadingSeed, kReadingZuptOpen, [](MonteCarloConfig& c) {
         white_reading(c, true);
         c.table_position_error = MonteCarloConfig::TablePositionError::kStepper;
       });

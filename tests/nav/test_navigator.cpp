@@ -227,16 +227,24 @@ TEST(Navigator, RefusesSamplesGoingBackwardsOrNonFinite) {
   EXPECT_EQ(nav.counters().samples_used, 1u);
 }
 
+namespace {
+// A tool static and level at the test site, aligned at the start, ZUPT at every stop epoch.
+NavigatorConfig static_level_zupt_config() {
+  NavigatorConfig cfg;
+  cfg.method = AidingMethod::kZupt;
+  cfg.lat_rad = kLat;
+  cfg.height_m = kHeight;
+  cfg.alignment_s = 0.0;
+  cfg.initial_q_nb = Eigen::Quaterniond::Identity();
+  return cfg;
+}
+}  // namespace
+
 TEST(Navigator, OutageIsPredictionOnly) {
   // Static, level, perfect sensors; a 15 s outage: no update inside it, the azimuth and velocity
   // sigmas grow through it (Q), and updates resume after it.
   const double lat = kLat, w = 7.292115e-5;
-  NavigatorConfig cfg;
-  cfg.method = AidingMethod::kZupt;
-  cfg.lat_rad = lat;
-  cfg.height_m = kHeight;
-  cfg.alignment_s = 0.0;
-  cfg.initial_q_nb = Eigen::Quaterniond::Identity();
+  NavigatorConfig cfg = static_level_zupt_config();
   cfg.noise.gyro_arw_rad_per_sqrt_s = kArw;
   cfg.noise.accel_vrw_mps_per_sqrt_s = kVrw;
   cfg.outages = {{5.0, 20.0}};
@@ -276,12 +284,7 @@ struct BiasThroughOutage {
 };
 BiasThroughOutage bias_estimate_through_outage(const FilterNoise& noise) {
   const double lat = kLat, w = 7.292115e-5;
-  NavigatorConfig cfg;
-  cfg.method = AidingMethod::kZupt;
-  cfg.lat_rad = lat;
-  cfg.height_m = kHeight;
-  cfg.alignment_s = 0.0;
-  cfg.initial_q_nb = Eigen::Quaterniond::Identity();
+  NavigatorConfig cfg = static_level_zupt_config();
   cfg.noise = noise;
   cfg.outages = {{60.0, 120.0}};
   Navigator nav(cfg);
