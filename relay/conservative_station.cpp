@@ -400,13 +400,15 @@ void ConservativeStation::refresh() {
   const std::size_t limit = neighbours_.size() + 3;
   // Sweeps in string order, up and down in turn: uplink bounds flow from lower indices,
   // downlink ones from higher, so a pair of sweeps carries both along the whole string.
-  std::vector<std::pair<int, NeighbourView*>> order;
-  order.reserve(neighbours_.size() + 1);
-  for (auto& [index, v] : neighbours_)
+  // neighbours_ is in string order already: itself goes in at its place.
+  std::vector<std::pair<int, NeighbourView*>>& order = order_;
+  order.clear();
+  const int me = config_.index;
+  for (auto& [index, v] : neighbours_) {
+    if (index > me && (order.empty() || order.back().first < me)) order.emplace_back(me, nullptr);
     if (v.present && v.last.derived) order.emplace_back(index, &v);
-  order.emplace_back(config_.index, nullptr);  // itself
-  std::sort(order.begin(), order.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
+  if (order.empty() || order.back().first < me) order.emplace_back(me, nullptr);
   auto update = [&](const std::pair<int, NeighbourView*>& node) {
     if (!node.second) {
       const PromiseInputs in = self_inputs();

@@ -264,6 +264,8 @@ class ConservativeStation {
   mutable TimeNs settled_cache_ = 0;
   mutable bool settled_valid_ = false;
   std::array<Cause, 3> self_cause_;
+  // refresh()'s sweep order, kept to spare an allocation per refresh.
+  std::vector<std::pair<int, NeighbourView*>> order_;
   ConservativeCounters c_;
   std::uint64_t* last_reason_ = nullptr;  // the counter the last message taken went to
 };
