@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nav/attitude.hpp"
@@ -81,6 +82,15 @@ struct NavArgs {
 [[noreturn]] void bad_input(const std::string& what) {
   std::fprintf(stderr, "ridanet nav: error: %s\n", what.c_str());
   throw Exit{2};
+}
+
+// The value of a two-way option by its name; anything else is refused naming both.
+template <typename E>
+E choice(const char* option, const std::string& value, std::pair<const char*, E> a,
+         std::pair<const char*, E> b) {
+  if (value == a.first) return a.second;
+  if (value == b.first) return b.second;
+  bad_input(std::string(option) + " '" + value + "': use " + a.first + " or " + b.first);
 }
 
 nav::TimeInterval parse_outage(const std::string& s) {
@@ -180,20 +190,13 @@ void run_monte_carlo(const NavArgs& a) {
   mc.zupt_residual_motion = !a.still_stop;
   mc.scale_from_prior = a.scale_from_prior;
   mc.track_reference_tilt = a.track_reference_tilt;
-  if (a.encoder_reading == "truncating") {
-    mc.encoder_reading = nav::MonteCarloConfig::EncoderReading::kTruncating;
-  } else if (a.encoder_reading == "white") {
-    mc.encoder_reading = nav::MonteCarloConfig::EncoderReading::kWhite;
-  } else {
-    bad_input("--encoder-reading '" + a.encoder_reading + "': use truncating or white");
-  }
-  if (a.table_position_error == "none") {
-    mc.table_position_error = nav::MonteCarloConfig::TablePositionError::kNone;
-  } else if (a.table_position_error == "stepper") {
-    mc.table_position_error = nav::MonteCarloConfig::TablePositionError::kStepper;
-  } else {
-    bad_input("--table-position-error '" + a.table_position_error + "': use none or stepper");
-  }
+  using Mc = nav::MonteCarloConfig;
+  mc.encoder_reading = choice<Mc::EncoderReading>("--encoder-reading", a.encoder_reading,
+                                                  {"truncating", Mc::EncoderReading::kTruncating},
+                                                  {"white", Mc::EncoderReading::kWhite});
+  mc.table_position_error = choice<Mc::TablePositionError>(
+      "--table-position-error", a.table_position_error, {"none", Mc::TablePositionError::kNone},
+      {"stepper", Mc::TablePositionError::kStepper});
   if (!(std::abs(a.table_roll_deg) < 90.0) || !(std::abs(a.table_pitch_deg) < 90.0)) {
     bad_input("--table-roll-deg / --table-pitch-deg must be within (-90, 90)");
   }
