@@ -1,6 +1,7 @@
 #include "relay/conservative_station.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace ridanet::relay {
 namespace {
@@ -244,8 +245,7 @@ PromiseShape ConservativeStation::own_shape() const {
 }
 
 ConservativeStation::NeighbourView* ConservativeStation::find(int station) {
-  if (station < 0 || static_cast<std::size_t>(station) >= by_index_.size()) return nullptr;
-  return by_index_[static_cast<std::size_t>(station)];
+  return const_cast<NeighbourView*>(std::as_const(*this).find(station));
 }
 
 const ConservativeStation::NeighbourView* ConservativeStation::find(int station) const {
