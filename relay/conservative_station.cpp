@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 
+#include "relay/mac_frame.hpp"
+
 namespace ridanet::relay {
 namespace {
 
@@ -40,7 +42,57 @@ Promise at_least(const Promise& p, const Promise& floor) {
           std::max(p.downlink_ns, floor.downlink_ns)};
 }
 
+constexpr TimeNs kAckAirtime_ns = phy::airtime_ns(mac::kAckMpduOctets);
+
+TimeNs ack_end_of(const AckExpectation& a) {
+  return a.start_ns + kAckAirtime_ns;
+}
+
+// The shape of a station whose awaited ACK is decoded: its bounds without the ACK wait.
+PromiseShape acked_shape(const PromiseShape& s) {
+  PromiseShape out = s;
+  out.own = s.ack.own;
+  out.in_flight = s.ack.in_flight;
+  out.ack = AckExpectation{};
+  return out;
+}
+
+// An ACK's sequence number from the PSDU's first octets (frame control 2, sequence 1).
+int ack_sequence_of(std::span<const std::uint8_t> psdu) {
+  if (psdu.size() != mac::kAckMpduOctets) return -1;
+  const auto type = static_cast<unsigned>(psdu[0] & 0x7u);
+  return type == static_cast<unsigned>(MacFrameType::ack) ? psdu[2] : -1;
+}
+
 }  // namespace
+
+bool ConservativeStation::FrameMarks::silent_during(TimeNs from_ns, TimeNs to_ns,
+                                                    const FrameMark* except) const {
+  // Frames of one sender follow each other: the last one that starts before `to` is the only
+  // one that can still be on the air at `from`.
+  const std::size_t kept = std::min(count, kKept);
+  const FrameMark* last = nullptr;
+  for (std::size_t i = 0; i < kept; ++i) {
+    const FrameMark& m = marks[(count - 1 - i) % kKept];
+    if (&m == except) continue;
+    if (m.start_ns < to_ns) {
+      last = &m;
+      break;
+    }
+  }
+  if (!last) return count <= kKept;  // none before `to`, unless one is no longer kept
+  return last->end_ns <= from_ns;
+}
+
+const ConservativeStation::FrameMark* ConservativeStation::FrameMarks::ack_at(
+    TimeNs start_ns, std::uint8_t sequence) const {
+  const std::size_t kept = std::min(count, kKept);
+  for (std::size_t i = 0; i < kept; ++i) {
+    const FrameMark& m = marks[i];
+    if (m.start_ns == start_ns && m.ack_sequence == sequence) return &m;
+  }
+  return nullptr;
+}
 
 // Counts frames that start before what this station last promised (a broken promise: the
 // neighbours may have decided without them).
@@ -125,6 +177,9 @@ void ConservativeStation::on_promise(PromiseMessage m) {
 }
 
 void ConservativeStation::on_frame(const AirFrame& frame) {
+  if (frame.station == assumed_ack_.station && frame.start_ns == assumed_ack_.start_ns &&
+      ack_sequence_of(frame.psdu) >= 0)
+    return;  // its engine has it already (assume_ack)
   if (const NeighbourView* n = find(frame.station)) {
     const NeighbourView& v = *n;
     const TimeNs silent = v.voided ? void_horizon() : v.silent_through_ns;
@@ -143,6 +198,13 @@ void ConservativeStation::on_frame(const AirFrame& frame) {
 }
 
 void ConservativeStation::record(const AirFrame& frame) {
+  const FrameMark mark{frame.start_ns, frame.end_ns(), frame.tx_power_dbm, frame.channel,
+                       ack_sequence_of(frame.psdu)};
+  if (frame.station == config_.index) {
+    self_frames_.add(mark);
+  } else if (NeighbourView* v = find(frame.station)) {
+    v->frames.add(mark);
+  }
   RecentFrame r;
   r.station = frame.station;
   r.end_ns = frame.end_ns();
@@ -196,6 +258,7 @@ void ConservativeStation::set_present(int neighbour, bool present, TimeNs now_ns
     v.engine_alive = present;
   }
   if (present || !was) return;
+  assume_ack(neighbour);
   // Its promise is void: decisions beyond it go ahead from the next step on.
   if (v.last.promise.any_ns != kNever && v.last.promise.any_ns <= end_ns_) {
     c_.voids.push_back({neighbour, v.last.promise.any_ns - 1, v.last.promise.any_ns - 1});
@@ -210,6 +273,31 @@ void ConservativeStation::set_present(int neighbour, bool present, TimeNs now_ns
   v.last.derived = false;
   v.last.inputs.clear();
   index_inputs(v, neighbour);
+}
+
+// Its neighbours may have vouched for the ACK (ack_vouched) only if the ACK was sent; if it was,
+// it is on its way here, and deciding without it would make this station retry where they
+// derived it would not. Heard as sent instead, it leads to no frame sooner than either
+// derivation allows: with the void, what its sender did is not known here anyway (the run's
+// void window says so), and the earlier retry is what must not happen.
+void ConservativeStation::assume_ack(int neighbour) {
+  if (!published_ || !published_->derived) return;
+  const AckExpectation& a = published_->shape.ack;
+  if (a.from != neighbour || a.start_ns <= decided_ns_) return;  // decided: it was heard or not
+  const FrameMarks* marks = marks_of(neighbour);
+  if (marks && marks->ack_at(a.start_ns, a.sequence)) return;  // heard already
+  AirFrame ack;
+  ack.station = neighbour;
+  ack.start_ns = a.start_ns;
+  ack.psdu = encode_mac_frame(make_ack_frame(a.sequence));
+  ack.airtime_ns = phy::airtime_ns(ack.psdu.size());
+  ack.tx_power_dbm = a.min_tx_power_dbm;
+  ack.channel = a.channel;
+  engine_.on_frame_heard(ack);
+  record(ack);
+  assumed_ack_ = {neighbour, a.start_ns};
+  ++c_.acks_assumed;
+  touch();
 }
 
 void ConservativeStation::set_absent_at_start(int neighbour, TimeNs now_ns) {
@@ -234,12 +322,21 @@ PromiseShape ConservativeStation::own_shape() const {
   for (const PendingLiveliness& d : deaths_) {
     const TimeNs t = saturating_add(d.at_ns, kSubmitLookahead_ns);
     shape.own = min_of(shape.own, {t, t, t});
+    shape.ack.own = min_of(shape.ack.own, {t, t, t});
   }
-  // A neighbour absent: no further than the join horizon allows (relay/promise.hpp).
+  // A neighbour absent: no further than the join horizon allows (relay/promise.hpp). Nor can
+  // a neighbour vouch for its ACK then: its message would not list every station it hears.
   if (!all_present()) {
     const TimeNs from = std::max<TimeNs>(0, decided_ns_ + 1);
     const TimeNs cap = (from / kJoinHorizon_ns + 2) * kJoinHorizon_ns;
     shape.own = min_of(shape.own, {cap, cap, cap});
+    shape.ack = AckExpectation{};
+  }
+  // Nor when its engine does not hear that ACK: the sender's frames then are in a void.
+  if (shape.ack.from >= 0) {
+    const NeighbourView* hop = find(shape.ack.from);
+    if (!hop || hop->voided || hop->silent_through_ns >= shape.ack.start_ns)
+      shape.ack = AckExpectation{};
   }
   return shape;
 }
@@ -291,18 +388,102 @@ std::pair<Promise, Promise> ConservativeStation::derive(const NeighbourView& v, 
     TimeNs& dir = t.station < k ? in.uplink_in_ns : in.downlink_in_ns;
     dir = std::min(dir, d);
   }
+  auto [p, o] = bounds_of(m, m.shape, in, k);
+  v.ack_vouched = false;
+  if (m.shape.ack.from >= 0) {
+    // With the ACK decoded (and only then) its bounds are those of the shape after it; both
+    // are valid then, so the later holds. The test reads the derived views of k's neighbours,
+    // which the fixpoint lowers step by step: it is monotone in them, and every cycle through
+    // it still adds a lookahead (docs/station.md), so the fixpoint stays unique.
+    const auto [pa, oa] = bounds_of(m, acked_shape(m.shape), in, k);
+    if (ack_vouched(m, k, pa.any_ns)) {
+      p = at_least(p, pa);
+      o = at_least(o, oa);
+      v.ack_vouched = true;
+    }
+  }
+  return {at_least(p, m.promise), at_least(o, m.promise)};
+}
+
+std::pair<Promise, Promise> ConservativeStation::bounds_of(const PromiseMessage& m,
+                                                           const PromiseShape& shape,
+                                                           const PromiseInputs& in, int k) const {
   const Promise cap{m.horizon_ns, m.horizon_ns, m.horizon_ns};
-  const Promise bare = promise_of(m.shape, in);
+  const Promise bare = promise_of(shape, in);
   Promise p = min_of(bare, cap);
-  Promise o = min_of(others_of(m.shape, in, bare), cap);
+  Promise o = min_of(others_of(shape, in, bare), cap);
   for (auto f = ending_after(m.decided_ns); f != recent_.end(); ++f)
     if (f->station != k) {
-      const Promise r = reaction_to(m.shape, f->end_ns, f->head);
+      const Promise r = reaction_to(shape, f->end_ns, f->head);
       if (r.any_ns == kNever) continue;  // no reaction (others_of_reaction keeps "never")
       p = min_of(p, r);
-      o = min_of(o, others_of_reaction(m.shape, r));
+      o = min_of(o, others_of_reaction(shape, r));
     }
-  return {at_least(p, m.promise), at_least(o, m.promise)};
+  return {p, o};
+}
+
+const ConservativeStation::FrameMarks* ConservativeStation::marks_of(int station) const {
+  if (station == config_.index) return &self_frames_;
+  const NeighbourView* v = find(station);
+  return v ? &v->frames : nullptr;
+}
+
+bool ConservativeStation::ack_vouched(const PromiseMessage& m, int k, TimeNs acked_any_ns) const {
+  const AckExpectation& a = m.shape.ack;
+  const TimeNs end = ack_end_of(a);
+  // k itself: nothing of its own on the air then (its half duplex), before or after.
+  if (acked_any_ns < end) return false;
+  const FrameMarks* own = marks_of(k);
+  if (!own || !own->silent_during(a.start_ns, end, nullptr)) return false;
+  // The ACK, as sent: strong enough, on its channel, at the time the data frame fixed.
+  const FrameMarks* hop = marks_of(a.from);
+  if (!hop) return false;
+  const FrameMark* ack = hop->ack_at(a.start_ns, a.sequence);
+  if (!ack || ack->channel != a.channel || ack->tx_power_dbm < a.min_tx_power_dbm) return false;
+  // Every neighbour of k (the ACK's sender among them) off the air through it: its frames held
+  // here end before it, and its derived promise lies beyond it.
+  for (const InputPromise& e : m.inputs) {
+    if (e.station == k) continue;
+    const FrameMarks* marks = marks_of(e.station);
+    if (!marks || !marks->silent_during(a.start_ns, end, e.station == a.from ? ack : nullptr))
+      return false;
+    if (e.station == config_.index) {
+      if (self_view_.any_ns < end) return false;
+    } else {
+      const NeighbourView* n = known(e.station);
+      if (!n || n->view.any_ns < end) return false;
+    }
+  }
+  return true;
+}
+
+bool ConservativeStation::all_can_vouch(const PromiseMessage& m) const {
+  for (const auto& [index, v] : neighbours_) {
+    if (!v.present) continue;
+    if (!v.last.derived) return false;
+    for (const InputPromise& e : m.inputs) {
+      if (e.station == index) continue;
+      if (std::none_of(v.last.inputs.begin(), v.last.inputs.end(),
+                       [&](const InputPromise& h) { return h.station == e.station; }))
+        return false;
+    }
+  }
+  return true;
+}
+
+PromiseShape ConservativeStation::reacting_shape(const PromiseMessage& m) const {
+  const AckExpectation& a = m.shape.ack;
+  if (!m.derived || a.from < 0) return m.shape;
+  bool vouched = false;
+  if (m.station == config_.index) {
+    vouched =
+        all_can_vouch(m) &&
+        ack_vouched(m, m.station,
+                    bounds_of(m, acked_shape(m.shape), self_inputs(), m.station).first.any_ns);
+  } else if (const NeighbourView* v = known(m.station)) {
+    vouched = v->ack_vouched;
+  }
+  return vouched ? acked_shape(m.shape) : m.shape;
 }
 
 // A message's inputs as derive() reads them, worked out once when it arrives: the inputs this
@@ -335,12 +516,16 @@ TimeNs ConservativeStation::data_from(int from, int to) const {
 }
 
 // What a neighbour that knows its inputs as it does would derive from message m of its own.
+// With the ACK it awaits vouched for, as each neighbour can (all_can_vouch) and as it can
+// itself with its own views.
 Promise ConservativeStation::conveyed(const PromiseMessage& m) const {
   if (!m.derived) return m.promise;
-  Promise p =
-      min_of(promise_of(m.shape, self_inputs()), {m.horizon_ns, m.horizon_ns, m.horizon_ns});
-  for (auto f = ending_after(m.decided_ns); f != recent_.end(); ++f)
-    if (f->station != config_.index) p = min_of(p, reaction_to(m.shape, f->end_ns, f->head));
+  const PromiseInputs in = self_inputs();
+  Promise p = bounds_of(m, m.shape, in, config_.index).first;
+  if (m.shape.ack.from >= 0 && all_can_vouch(m)) {
+    const Promise pa = bounds_of(m, acked_shape(m.shape), in, config_.index).first;
+    if (ack_vouched(m, config_.index, pa.any_ns)) p = at_least(p, pa);
+  }
   return at_least(p, m.promise);
 }
 
@@ -752,9 +937,11 @@ bool ConservativeStation::relevant_change(const PromiseMessage& cur, int waiter,
 TimeNs ConservativeStation::unhandled_reaction_end() const {
   if (!published_ || !published_->derived) return kNever;
   // The first in order of ends is the earliest.
-  for (auto f = ending_after(decided_ns_); f != recent_.end(); ++f)
-    if (f->station != config_.index &&
-        reaction_to(published_->shape, f->end_ns, f->head).any_ns != kNever)
+  auto f = ending_after(decided_ns_);
+  if (f == recent_.end()) return kNever;
+  const PromiseShape shape = reacting_shape(*published_);
+  for (; f != recent_.end(); ++f)
+    if (f->station != config_.index && reaction_to(shape, f->end_ns, f->head).any_ns != kNever)
       return f->end_ns;
   return kNever;
 }
@@ -763,10 +950,11 @@ bool ConservativeStation::handled_reaction() const {
   // Nothing decided since the last message: no frame can have been handled in between.
   if (!published_ || !published_->derived || finished_ || decided_ns_ <= published_->decided_ns)
     return false;
-  for (auto f = ending_after(published_->decided_ns);
-       f != recent_.end() && f->end_ns <= decided_ns_; ++f)
-    if (f->station != config_.index &&
-        reaction_to(published_->shape, f->end_ns, f->head).any_ns != kNever)
+  auto f = ending_after(published_->decided_ns);
+  if (f == recent_.end() || f->end_ns > decided_ns_) return false;
+  const PromiseShape shape = reacting_shape(*published_);
+  for (; f != recent_.end() && f->end_ns <= decided_ns_; ++f)
+    if (f->station != config_.index && reaction_to(shape, f->end_ns, f->head).any_ns != kNever)
       return true;
   return false;
 }
@@ -780,11 +968,12 @@ bool ConservativeStation::awaits_handling(TimeNs need, int r) const {
   const NeighbourView* v = known(r);
   if (!v || !v->last.derived) return false;
   const PromiseMessage& m = v->last;
+  const PromiseShape shape = v->ack_vouched ? acked_shape(m.shape) : m.shape;
   return std::any_of(ending_after(m.decided_ns), recent_.end(), [&](const RecentFrame& f) {
     return f.station != r &&
            std::any_of(m.inputs.begin(), m.inputs.end(),
                        [&](const InputPromise& e) { return e.station == f.station; }) &&
-           reaction_to(m.shape, f.end_ns, f.head).any_ns <= need;
+           reaction_to(shape, f.end_ns, f.head).any_ns <= need;
   });
 }
 

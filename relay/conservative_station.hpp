@@ -90,6 +90,9 @@ struct ConservativeCounters {
   // Frames of a neighbour, heard after its promise was void, that start at a model time this
   // station had already decided without it: not heard (see on_frame).
   std::uint64_t frames_in_void = 0;
+  // ACKs its engine was handed as decoded because their sender's promise went void while its
+  // own published message still awaited them (assume_ack): what a neighbour may have vouched.
+  std::uint64_t acks_assumed = 0;
 };
 
 class ConservativeStation {
@@ -157,6 +160,25 @@ class ConservativeStation {
     int component = -1;  // 0 any, 1 uplink, 2 downlink
   };
   struct NeighbourView;
+  // The last frames of one station, in the order it sent them: enough to tell whether it was
+  // on the air during an ACK (ack_vouched).
+  struct FrameMark {
+    TimeNs start_ns = 0;
+    TimeNs end_ns = 0;
+    double tx_power_dbm = 0.0;
+    int channel = 0;
+    int ack_sequence = -1;  // an ACK's sequence number (-1: not an ACK)
+  };
+  struct FrameMarks {
+    static constexpr std::size_t kKept = 4;
+    std::array<FrameMark, kKept> marks{};
+    std::size_t count = 0;  // ever recorded (the last kKept are kept)
+    void add(const FrameMark& m) { marks[count++ % kKept] = m; }
+    // No frame of it but `except` overlaps [from, to), as far as the kept ones tell (false
+    // where a frame no longer kept might).
+    [[nodiscard]] bool silent_during(TimeNs from_ns, TimeNs to_ns, const FrameMark* except) const;
+    [[nodiscard]] const FrameMark* ack_at(TimeNs start_ns, std::uint8_t sequence) const;
+  };
   // An input of a neighbour's message that this station may know better: itself (view
   // nullptr) or one of its neighbours other than the sender.
   struct InputTerm {
@@ -179,6 +201,9 @@ class ConservativeStation {
     // Its message's inputs as derive() reads them (index_inputs).
     PromiseInputs fixed;
     std::vector<InputTerm> terms;
+    FrameMarks frames;  // its last frames heard
+    // The last derive() vouched for the ACK its message awaits (relay/promise.hpp).
+    mutable bool ack_vouched = false;
   };
   // A frame heard or sent, as far as a neighbour's reaction to it goes.
   struct RecentFrame {
@@ -194,6 +219,34 @@ class ConservativeStation {
   [[nodiscard]] PromiseShape own_shape() const;
   // Its promise and its `others` (relay/promise.hpp, others_of).
   [[nodiscard]] std::pair<Promise, Promise> derive(const NeighbourView& v, int k) const;
+  // Its promise and `others` from message m of station k with this shape and inputs, and the
+  // reactions to the frames k may not have handled (before the published promise's floor).
+  [[nodiscard]] std::pair<Promise, Promise> bounds_of(const PromiseMessage& m,
+                                                      const PromiseShape& shape,
+                                                      const PromiseInputs& in, int k) const;
+  // The ACK that station k's message m awaits was decoded, as this station knows for sure
+  // (docs/station.md, "The ACK a neighbour can vouch for"): it holds that ACK, sent strong
+  // enough, and every neighbour of k (listed in m) and k itself stayed off the air through
+  // it as far as the frames and derived views here say. `acked_any_ns`: k's own next frame
+  // as derived with the ACK decoded.
+  [[nodiscard]] bool ack_vouched(const PromiseMessage& m, int k, TimeNs acked_any_ns) const;
+  // Every present neighbour hears every other neighbour of this station and the ACK's sender:
+  // each can vouch for its ACK as it can itself.
+  [[nodiscard]] bool all_can_vouch(const PromiseMessage& m) const;
+  // The shape whose reactions to the frames it may not have handled its neighbours derive
+  // from message m: after the ACK where they vouch for it (each can, and so can this station
+  // with its own views, for its own message), else m's.
+  [[nodiscard]] PromiseShape reacting_shape(const PromiseMessage& m) const;
+  [[nodiscard]] const FrameMarks* marks_of(int station) const;
+  // The sender of the ACK its published message awaits went void before that ACK came: a
+  // neighbour may have vouched for it, so its engine hears it as sent (an ACK not heard is
+  // the one thing that makes a station send sooner, and so break what was derived of it).
+  void assume_ack(int neighbour);
+  struct AssumedAck {
+    int station = -1;
+    TimeNs start_ns = 0;
+  };
+  AssumedAck assumed_ack_;
   [[nodiscard]] TimeNs data_from(int from, int to) const;
   void index_inputs(NeighbourView& v, int k);
   [[nodiscard]] PromiseInputs self_inputs() const;
@@ -244,6 +297,7 @@ class ConservativeStation {
                 // is discovery, not a change
   std::vector<std::size_t> open_voids_;  // indices into c_.voids still waiting for their end
   std::deque<RecentFrame> recent_;    // frames a neighbour may not have handled yet, by their ends
+  FrameMarks self_frames_;            // its own last frames
   Promise self_view_;                 // its own promise from the derived views
   Promise self_others_;               // and to stations other than its next hops
   PromiseShape self_shape_;           // its shape as of the last refresh

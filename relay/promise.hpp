@@ -40,6 +40,32 @@ struct PromiseInputs {
 // part its own state fixes (pending events, submissions, the join cap, a death to come) and
 // what it adds to its inputs' promises. A neighbour that knows the shape and fresher promises
 // of the same inputs derives a later promise than the one published, without asking.
+// The ACK a station's data frame awaits, and what it would do once that ACK is decoded
+// (docs/station.md, "The ACK a neighbour can vouch for"). Whether an ACK is decoded is known
+// to its addressee alone in general (its SINR, its receiver lock, its draw); but an ACK that
+// no other frame overlaps at the addressee, received strong enough that the O-QPSK bit error
+// rate is exactly zero (kCertainAckSinr), is decoded with no draw at all. A neighbour that
+// holds that ACK, and knows every neighbour of the addressee stayed silent through it, knows
+// the outcome as well as the addressee: it derives the addressee's promise after the ACK
+// without being told.
+struct AckExpectation {
+  int from = -1;        // the station the ACK comes from (its hop); -1: none awaited
+  TimeNs start_ns = 0;  // its start: a turnaround after the data frame's end
+  std::uint8_t sequence = 0;
+  int channel = 0;
+  // The weakest transmit power at which that ACK, overlapped by nothing, is decoded for sure.
+  double min_tx_power_dbm = 0.0;
+  Promise own{INT64_MAX, INT64_MAX, INT64_MAX};  // its own bounds once the ACK is decoded
+  bool in_flight = false;  // a frame of its own still in the MAC then (another one queued)
+  friend bool operator==(const AckExpectation&, const AckExpectation&) = default;
+};
+
+// An ACK received at this SINR (linear; 19.03 dB) with nothing overlapping it has no bit
+// error for sure: every term of the O-QPSK BER sum (relay/oqpsk_ber.cpp) underflows to zero
+// in IEEE double (exp(-10 * 80) < 4.9e-324), so the receiver draws nothing
+// (relay/receiver_channel.cpp skips a zero-BER piece). tests/relay/test_promise.cpp checks it.
+inline constexpr double kCertainAckSinr = 80.0;
+
 struct PromiseShape {
   Promise own{INT64_MAX, INT64_MAX,
               INT64_MAX};  // what no input moves: ACKs in any, data in up/down
@@ -56,6 +82,7 @@ struct PromiseShape {
   int uplink_hop = -1;
   int downlink_hop = -1;
   TimeNs reroute_ns = 0;
+  AckExpectation ack;  // the ACK its data frame on the air awaits (ack.from -1: none)
   friend bool operator==(const PromiseShape&, const PromiseShape&) = default;
 };
 

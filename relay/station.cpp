@@ -1,6 +1,7 @@
 #include "relay/station.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "relay/energy.hpp"
@@ -735,6 +736,7 @@ void Station::apply(const MacAction& a, StationSink& sink) {
     case MacActionKind::cca:
       ++mac_token_;
       in_flight_->cca_start_ns = a.at_ns;
+      in_flight_->tx_end_ns = kNever;
       schedule(a.at_ns + a.duration_ns, Ev::cca_end, mac_token_);
       break;
     case MacActionKind::transmit: {
@@ -755,6 +757,7 @@ void Station::apply(const MacAction& a, StationSink& sink) {
           in_flight_->hop.index >= 0) {
         ++tx_to_[in_flight_->hop.index].first_transmissions;
       }
+      in_flight_->tx_end_ns = out.end_ns();
       sink.transmit(out);
       schedule(out.end_ns(), Ev::tx_end, mac_token_);
       break;
@@ -1380,13 +1383,72 @@ TimeNs Station::submit_lookahead_ns(std::size_t octets) const {
   return submit_lookahead_cache_.second;
 }
 
+AckExpectation Station::awaited_ack() const {
+  AckExpectation a;
+  // Not DigiMesh (its network layer reacts to a MAC outcome in ways not derived here), not a
+  // probe (a success may move the route), and only once the frame is on the air.
+  if (dm_ || !in_flight_ || in_flight_->hop.probe || in_flight_->hop.index < 0 ||
+      in_flight_->tx_end_ns == kNever || in_flight_->psdu.empty() ||
+      !((in_flight_->psdu[0] >> 5) & 1u))
+    return a;
+  const Neighbour* nb = config_.neighbour(in_flight_->hop.index);
+  if (!nb) return a;
+  const TimeNs start = in_flight_->tx_end_ns + phy::kTurnaround_ns;  // send_ack's timing
+  // Decoded only within macAckWaitDuration of the frame's end (on_good_frame).
+  if (start + phy::airtime_ns(mac::kAckMpduOctets) > in_flight_->tx_end_ns + mac::kAckWait_ns)
+    return a;
+  // Strong enough to lock on (on_frame_heard) and to leave no bit to draw (kCertainAckSinr);
+  // 0.01 dB above both, so that no rounding of a power on the wire (a float) decides.
+  constexpr double kMargin_db = 0.01;
+  const double certain_rx_dbm =
+      std::max(channel_.noise_floor_dbm() + 10.0 * std::log10(kCertainAckSinr),
+               config_.sync_threshold_dbm) +
+      kMargin_db;
+  a.from = in_flight_->hop.index;
+  a.start_ns = start;
+  a.sequence = in_flight_->sequence;
+  a.channel = config_.channel;
+  a.min_tx_power_dbm = certain_rx_dbm - nb->rx_power_dbm + config_.radio.tx_power_dbm;
+  return a;
+}
+
+bool Station::part_of_ack_wait(const Event& e, const AckExpectation& a) const {
+  if (stale(e)) return false;
+  if (e.kind == Ev::tx_end || e.kind == Ev::ack_timeout) return true;  // the frame's MAC token
+  if (e.kind != Ev::rx_end) return false;
+  const Heard* h = const_cast<Station*>(this)->heard(e.ref);
+  return h && h->frame.station == a.from && h->frame.start_ns == a.start_ns &&
+         h->frame.psdu.size() == mac::kAckMpduOctets;
+}
+
 PromiseShape Station::promise_shape(TimeNs submit_uplink_ns, TimeNs submit_downlink_ns,
                                     std::size_t submit_octets) const {
   FrameBounds own;
+  AckExpectation ack = awaited_ack();
+  FrameBounds acked;  // the same without the ACK wait
   for (const Event& e : events_.items()) {
     const FrameBounds b = earliest_frames_after(e);
     own.ack_ns = std::min(own.ack_ns, b.ack_ns);
     own.data_ns = std::min(own.data_ns, b.data_ns);
+    if (ack.from >= 0 && !part_of_ack_wait(e, ack)) {
+      acked.ack_ns = std::min(acked.ack_ns, b.ack_ns);
+      acked.data_ns = std::min(acked.data_ns, b.data_ns);
+    }
+  }
+  if (ack.from >= 0) {
+    // What the decoded ACK itself starts (finish_frame, an IFS later at the soonest): the
+    // next queued frame's CSMA, and a TX status to the MCU, which writes a request back for a
+    // payload it holds (after_serial_out; payloads it gets later have bounds of their own).
+    const TimeNs ack_end = ack.start_ns + phy::airtime_ns(mac::kAckMpduOctets);
+    if (!queue_.empty()) acked.data_ns = std::min(acked.data_ns, ack_end + kSubmitLookahead_ns);
+    if (config_.uart_octet_ns > 0 && config_.serial.sends_tx_status()) {
+      const bool pumps = min_request_serial_ns_ == 0 ||
+                         (config_.serial.host_waits_tx_status && !mcu_queue_.empty());
+      if (pumps)
+        acked.data_ns =
+            std::min(acked.data_ns, ack_end + min_request_serial_ns_ + kSubmitLookahead_ns);
+    }
+    ack.in_flight = !queue_.empty();
   }
   PromiseShape s;
   s.in_flight = in_flight_.has_value();
@@ -1419,6 +1481,13 @@ PromiseShape Station::promise_shape(TimeNs submit_uplink_ns, TimeNs submit_downl
     s.own = {bound, bound, bound};
   } else {
     s.own = {own.ack_ns, up, down};
+    if (ack.from >= 0) {
+      // The submissions' terms hold with or without the ACK.
+      ack.own = {acked.ack_ns,
+                 std::min(acked.data_ns, saturating_add(submit_uplink_ns, after_submit)),
+                 std::min(acked.data_ns, saturating_add(submit_downlink_ns, after_submit))};
+      s.ack = ack;
+    }
   }
   return s;
 }

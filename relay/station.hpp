@@ -296,6 +296,8 @@ class Station {
     TimeNs cca_start_ns = 0;
     TimeNs ack_deadline_ns = 0;
     bool awaiting_ack = false;
+    TimeNs tx_end_ns = kNever;  // end of its transmission on the air (kNever: none yet, or a
+                                // CSMA again after an ACK timeout)
   };
 
   static bool needs_settlement(Ev kind);
@@ -378,6 +380,11 @@ class Station {
   [[nodiscard]] TimeNs submit_lookahead_ns(std::size_t octets) const;
   mutable std::pair<std::size_t, TimeNs> submit_lookahead_cache_{SIZE_MAX, 0};
   [[nodiscard]] FrameBounds after_serial_out(TimeNs at_ns) const;
+  // The ACK its data frame on the air awaits (relay/promise.hpp, AckExpectation), without its
+  // `own` (from = -1: none a neighbour can vouch for), and whether event e is part of that
+  // wait (its end, its ACK timeout, the ACK's reception).
+  [[nodiscard]] AckExpectation awaited_ack() const;
+  [[nodiscard]] bool part_of_ack_wait(const Event& e, const AckExpectation& a) const;
   std::uint64_t order_ = 0;
   TimeNs processed_ns_ = std::numeric_limits<TimeNs>::min();  // settled (decided or idle) up to
   TimeNs decided_ns_ = std::numeric_limits<TimeNs>::min();    // latest air decision taken

@@ -50,6 +50,17 @@ void put_promise(RadioFrame& r, const relay::PromiseMessage& m) {
     r.input_any_ns.push_back(to_wire(e.any_ns));
     r.input_data_ns.push_back(to_wire(e.data_ns));
   }
+  const relay::AckExpectation& a = m.shape.ack;
+  r.ack_from = a.from;
+  if (a.from < 0) return;
+  r.ack_sequence = a.sequence;
+  r.ack_channel = static_cast<uint8_t>(a.channel);
+  r.ack_in_flight = a.in_flight;
+  r.ack_min_tx_power_dbm = a.min_tx_power_dbm;
+  r.ack_start_ns = to_wire(a.start_ns);
+  r.ack_own_any_ns = to_wire(a.own.any_ns);
+  r.ack_own_uplink_ns = to_wire(a.own.uplink_ns);
+  r.ack_own_downlink_ns = to_wire(a.own.downlink_ns);
 }
 
 relay::PromiseMessage get_promise(const RadioFrame& f) {
@@ -78,6 +89,17 @@ relay::PromiseMessage get_promise(const RadioFrame& f) {
   for (std::size_t k = 0; k < f.input_station.size(); ++k)
     m.inputs.push_back({static_cast<int>(f.input_station[k]), to_model(f.input_any_ns[k]),
                         to_model(f.input_data_ns[k])});
+  if (f.ack_from >= 0) {
+    relay::AckExpectation& a = m.shape.ack;
+    a.from = f.ack_from;
+    a.sequence = f.ack_sequence;
+    a.channel = f.ack_channel;
+    a.in_flight = f.ack_in_flight;
+    a.min_tx_power_dbm = f.ack_min_tx_power_dbm;
+    a.start_ns = to_model(f.ack_start_ns);
+    a.own = {to_model(f.ack_own_any_ns), to_model(f.ack_own_uplink_ns),
+             to_model(f.ack_own_downlink_ns)};
+  }
   return m;
 }
 

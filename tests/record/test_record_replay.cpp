@@ -417,9 +417,10 @@ TEST(Replay, RefusesBytesThatAreNotTheType) {
     // u64, 8-aligned), the sender's firmware (one octet) and how the promise was made, from
     // the promise fields' start P: need_from at P+36, promise_derived P+40, five u64 from P+48,
     // in_flight and digimesh P+88, two u64 from P+96, address P+112, the next hops (two i32)
-    // at P+116 and P+120, reroute_ns (u64) at P+128, and the three input sequences' lengths
-    // (empty) at P+136, P+140, P+144.
-    const std::size_t body = (36 + psdu_len + 7) / 8 * 8 + 148;
+    // at P+116 and P+120, reroute_ns (u64) at P+128, the three input sequences' lengths
+    // (empty) at P+136, P+140, P+144, then the awaited ACK: its sender (i32) at P+148, three
+    // octets, a double at P+160 and four u64 from P+168 to P+200.
+    const std::size_t body = (36 + psdu_len + 7) / 8 * 8 + 200;
     std::vector<uint8_t> d(4 + body, 0);
     d[1] = 0x01;                                 // XCDR1 little-endian
     d[4 + 32] = static_cast<uint8_t>(psdu_len);  // psdu length (body offset 32)

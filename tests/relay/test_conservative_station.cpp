@@ -73,6 +73,7 @@ struct Outcome {
   std::uint64_t for_leap = 0;
   std::uint64_t frames = 0;
   std::uint64_t violations = 0;
+  std::uint64_t acks_assumed = 0;  // ConservativeCounters::acks_assumed, over the stations
 };
 
 // A station killed and restarted into the running string (paced runs only): dead from
@@ -289,6 +290,7 @@ Outcome run_conservative(const std::vector<StationConfig>& cfgs, const Synthetic
     out.for_leap += st[i]->counters().messages_for_leap;
     out.frames += st[i]->counters().frames_sent;
     out.violations += st[i]->counters().promise_violations;
+    out.acks_assumed += st[i]->counters().acks_assumed;
   }
   if (retired) out.violations += retired->counters().promise_violations;
   out.stream = acc.stats(duration_ns);
@@ -493,11 +495,13 @@ TEST(ConservativeStation, FlappingLivelinessBreaksNoPromise) {
   for (const Scenario& sc : {pipe_string(5), spaced}) {
     const auto cfgs = derive_station_configs(sc);
     const auto sp = synthetic_stream_for(sc);
+    std::uint64_t assumed = 0;
     for (std::uint64_t seed : {41u, 42u, 43u, 44u, 45u, 46u, 47u, 48u}) {
       for (TimeNs pace_step : {TimeNs{0}, TimeNs{1'000'000}}) {
         const Flaps f{seed, 200, 4000};
         const auto c =
             run_conservative(cfgs, sp, 3'000'000'000, seed, pace_step, std::nullopt, nullptr, &f);
+        assumed += c.acks_assumed;
         EXPECT_EQ(c.violations, 0u)
             << sc.stations << " stations, seed " << seed << ", pace step " << pace_step;
         for (std::size_t i = 0; i < c.stations.size(); ++i)
@@ -505,6 +509,8 @@ TEST(ConservativeStation, FlappingLivelinessBreaksNoPromise) {
         EXPECT_GE(c.stream.sent, 5u);
       }
     }
+    std::printf("%d stations: %llu ACKs assumed after their sender went void\n", sc.stations,
+                static_cast<unsigned long long>(assumed));
   }
 }
 
@@ -550,7 +556,10 @@ TEST(ConservativeStation, SaturatingFeedEqualsTheVirtualAir) {
 // real) and 44.8 (pace max) per frame for this string over DDS (BENCHMARKS.md, section 5);
 // derived promises sent 2.27 and 3.84 here, and since needs that wait on a frame the named
 // station has not handled go unsent (docs/station.md, "What the needs wait on") 1.19
-// and 2.08. The bounds (1.6 and 2.8 per frame) fail for the protocol before that.
+// and 2.08; since neighbours vouch for ACKs (docs/station.md, "The ACK a neighbour can vouch
+// for") 1.05 and 0.95, of which unasked leaps 0.008 and 0.045 (before: 0.31 paced, one per
+// acknowledged data frame, the sender saying it got its ACK). The bounds (1.6 and 1.3 per
+// frame, 0.05 leaps per frame paced) fail for the protocol before each of those.
 TEST(ConservativeStation, MainJobsStringSendsFewPromises) {
   const Scenario s =
       load_scenario_file(std::string(RIDANET_SOURCE_DIR) + "/deploy/scenarios/drill-pipe-5in.toml");
@@ -563,8 +572,12 @@ TEST(ConservativeStation, MainJobsStringSendsFewPromises) {
     const auto c = run_conservative(cfgs, sp, d, 41, pace_step);
     expect_equal(v, c);
     expect_promises_per_frame_below(
-        c, 900u, pace_step ? 1.6 : 2.8,
+        c, 900u, pace_step ? 1.6 : 1.3,
         std::string("main job's string, ") + (pace_step ? "paced" : "pace max"));
+    if (pace_step) {
+      EXPECT_LT(static_cast<double>(c.for_leap), 0.05 * static_cast<double>(c.frames))
+          << "leaps: " << c.for_leap << " for " << c.frames << " frames";
+    }
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "relay/mac_frame.hpp"
 #include "relay/oqpsk_ber.hpp"
+#include "relay/promise.hpp"
 #include "relay/receiver_channel.hpp"
 
 using namespace ridanet::relay;
@@ -97,4 +98,32 @@ TEST(ReceiverChannel, CcaSeesOverlappingFrames) {
   EXPECT_TRUE(ReceiverChannel::channel_busy(500, 600, heard));
   EXPECT_FALSE(ReceiverChannel::channel_busy(2000, 100, heard));
   EXPECT_FALSE(ReceiverChannel::channel_busy(0, 1000, heard));
+}
+
+// What a neighbour's vouching for an ACK rests on (relay/promise.hpp, kCertainAckSinr): at that
+// SINR, overlapped by nothing, the BER is exactly zero, so an ACK is decoded and the receiver
+// draws nothing from its engine (whatever its seed); a little below it, bits are drawn. The
+// O-QPSK formula itself is checked against the standard's curve in test_oqpsk_ber.cpp.
+TEST(ReceiverChannel, AnAckAtTheCertainSinrIsDecodedWithoutADraw) {
+  EXPECT_EQ(oqpsk_ber(kCertainAckSinr), 0.0);
+  EXPECT_EQ(oqpsk_ber(kCertainAckSinr * 10.0), 0.0);
+  const double noise_dbm = -101.0;
+  const ReceiverChannel ch(noise_dbm, -100, -36);
+  const double certain_db = 10.0 * std::log10(kCertainAckSinr);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    std::mt19937_64 rng(seed);
+    const std::mt19937_64 before = rng;
+    auto psdu = encode_mac_frame(make_ack_frame(7));
+    const auto r = ch.receive(0, noise_dbm + certain_db + 0.01, psdu, {}, rng);
+    EXPECT_TRUE(r.delivered());
+    EXPECT_EQ(r.bit_errors, 0u);
+    EXPECT_TRUE(rng == before) << "a draw at the certain SINR, seed " << seed;
+  }
+  // 12 dB below it the BER is small but not zero: the receiver draws.
+  EXPECT_GT(oqpsk_ber_db(certain_db - 12.0), 0.0);
+  std::mt19937_64 rng(1);
+  const std::mt19937_64 before = rng;
+  auto psdu = encode_mac_frame(make_ack_frame(7));
+  (void)ch.receive(0, noise_dbm + certain_db - 12.0, psdu, {}, rng);
+  EXPECT_FALSE(rng == before);
 }

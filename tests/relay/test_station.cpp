@@ -422,5 +422,47 @@ TEST(Station, ARouteChangeComesNoSoonerThanThePromisedReroute) {
       << "with a hop down a probe may go to it: any neighbour";
 }
 
+// The ACK a data frame on the air awaits, as the shape publishes it (relay/promise.hpp,
+// AckExpectation): from the next hop, a turnaround after the frame's end (802.15.4-2006 7.5.6.4),
+// with the frame's sequence number; once decoded the retry (the ACK wait, a CCA and the
+// turnaround after the frame) is gone from the sender's own bounds, and what stays is the next
+// queued frame's CSMA after the ACK, if there is one.
+TEST(Station, ADataFrameOnTheAirPublishesTheAckItAwaits) {
+  Scenario sc = default_scenario();
+  sc.stations = 2;
+  StationConfigOptions o;
+  o.uart = false;
+  const auto cfgs = derive_station_configs(sc, o);
+  for (const int queued : {1, 2}) {
+    Station bha(cfgs[0]);
+    EXPECT_EQ(bha.promise_shape(kNever, kNever).ack.from, -1) << "nothing on the air yet";
+    for (int k = 0; k < queued; ++k)
+      ASSERT_TRUE(
+          bha.submit_uplink(0, std::vector<std::uint8_t>(20, static_cast<std::uint8_t>(k))));
+    Recorder rec;
+    for (TimeNs t = 0; rec.frames.empty() && t < 1'000'000'000;) {
+      bha.advance(t, t, rec);
+      t = std::max(t + 1, bha.next_event_ns());
+    }
+    ASSERT_EQ(rec.frames.size(), 1u);
+    const AirFrame& f = rec.frames.front();
+    const PromiseShape s = bha.promise_shape(kNever, kNever);
+    ASSERT_EQ(s.ack.from, 1) << queued;
+    EXPECT_EQ(s.ack.start_ns, f.end_ns() + kTurnaround);
+    EXPECT_EQ(s.ack.sequence, f.psdu[2]);
+    EXPECT_EQ(s.ack.channel, cfgs[0].channel);
+    EXPECT_LT(s.ack.min_tx_power_dbm, cfgs[1].radio.tx_power_dbm) << "the hop's ACK is certain";
+    EXPECT_EQ(s.own.uplink_ns, f.end_ns() + kAckWait + kCca + kTurnaround) << "the retry";
+    const TimeNs ack_end = s.ack.start_ns + 11 * kOctet;  // 5-octet ACK, 6-octet PHY header
+    if (queued == 1) {
+      EXPECT_FALSE(s.ack.in_flight);
+      EXPECT_EQ(s.ack.own.uplink_ns, kNever);
+    } else {
+      EXPECT_TRUE(s.ack.in_flight);
+      EXPECT_EQ(s.ack.own.uplink_ns, ack_end + kCca + kTurnaround);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ridanet::relay
