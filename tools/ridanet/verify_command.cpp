@@ -57,6 +57,11 @@ void print_human(const VerifyReport& r) {
     out += fmt::format("  backfill delay p50 {:.2f} s, max {:.2f} s (arrival - sample time)\n",
                        *r.backfill_delay_p50_s, *r.backfill_delay_max_s);
   out += fmt::format("duplicates       {}\n", r.duplicates);
+  for (const auto& d : r.duplicate_copies) {
+    out += fmt::format("  sequence {}: {} copy at {:.3f} s, {} copy at {:.3f} s\n", d.sequence,
+                       d.first_backfilled ? "backfilled" : "live", d.first_arrival_s,
+                       d.backfilled ? "backfilled" : "live", d.arrival_s);
+  }
   if (r.not_in_capsule > 0) out += fmt::format("not_in_capsule   {}\n", r.not_in_capsule);
   if (r.flagged_corrupt > 0) out += fmt::format("flagged_corrupt  {}\n", r.flagged_corrupt);
   if (r.capsule_resent > 0) out += fmt::format("capsule_resent   {}\n", r.capsule_resent);

@@ -103,6 +103,14 @@ nlohmann::json verify_json(const VerifyReport& r) {
                                                                   {"max", *r.backfill_delay_max_s}}
                                                  : nlohmann::json(nullptr);
   j["duplicates"] = r.duplicates;
+  j["duplicate_copies"] = nlohmann::json::array();
+  for (const auto& d : r.duplicate_copies) {
+    j["duplicate_copies"].push_back({{"sequence", d.sequence},
+                                     {"first_arrival_s", d.first_arrival_s},
+                                     {"first_backfilled", d.first_backfilled},
+                                     {"arrival_s", d.arrival_s},
+                                     {"backfilled", d.backfilled}});
+  }
   j["not_in_capsule"] = r.not_in_capsule;
   j["flagged_corrupt"] = r.flagged_corrupt;
   j["capsule_resent"] = r.capsule_resent;
@@ -140,7 +148,12 @@ VerifyReport verify_run(const fs::path& dir) {
   r.capsule_samples = capsule.size();
   if (!capsule.empty()) r.capsule_last_sequence = capsule.rbegin()->first;
 
-  std::map<std::uint32_t, std::uint32_t> deliveries;
+  struct FirstCopy {
+    std::uint32_t copies = 0;
+    double arrival_s = 0.0;
+    bool backfilled = false;
+  };
+  std::map<std::uint32_t, FirstCopy> deliveries;
   std::vector<double> backfill_delays_s;
   r.surface_log =
       read_log(dir / bha::kSurfaceLogName,
@@ -158,7 +171,17 @@ VerifyReport verify_run(const fs::path& dir) {
                     return;
                   }
                   const std::uint32_t seq = d.sample.sequence_number;
-                  if (deliveries[seq]++ > 0) ++r.duplicates;
+                  const double arrival_s = static_cast<double>(d.arrival_time_ns) * 1e-9;
+                  FirstCopy& first = deliveries[seq];
+                  if (first.copies++ == 0) {
+                    first.arrival_s = arrival_s;
+                    first.backfilled = d.backfilled;
+                  } else {
+                    ++r.duplicates;
+                    if (r.duplicate_copies.size() < kListedMismatches)
+                      r.duplicate_copies.push_back(
+                          {seq, first.arrival_s, arrival_s, first.backfilled, d.backfilled});
+                  }
                   const auto it = capsule.find(seq);
                   if (it == capsule.end()) {
                     ++r.not_in_capsule;

@@ -9,7 +9,8 @@
 // duplicate); flagged_corrupt are deliveries the surface itself marked CRC-failed (not
 // compared, not counted as delivered); missing = capsule sequences never delivered, with their
 // ranges (capsule_last_sequence: the log's newest); backfilled = deliveries that came as
-// backfill; duplicates = deliveries of a sequence beyond its first; backfill_delay = what
+// backfill; duplicates = deliveries of a sequence beyond its first (the first
+// kListedMismatches listed with both copies' arrival and kind); backfill_delay = what
 // backfill costs in time: a backfilled sample's arrival at the surface minus its sample time
 // (model s), median and maximum. A torn tail of either log (what a crash leaves) is tolerated
 // and reported.
@@ -49,6 +50,14 @@ struct Mismatch {
   std::vector<std::string> fields;
 };
 
+// A second delivery of a sequence: when each copy arrived (model s) and whether it was re-sent
+// from the capsule's log — which path delivered it twice.
+struct Duplicate {
+  std::uint32_t sequence = 0;
+  double first_arrival_s = 0.0, arrival_s = 0.0;
+  bool first_backfilled = false, backfilled = false;
+};
+
 struct VerifyReport {
   LogInfo capsule_log, surface_log;
   std::uint64_t capsule_samples = 0, capsule_resent = 0, capsule_conflicts = 0, raw_samples = 0;
@@ -56,6 +65,7 @@ struct VerifyReport {
   std::uint64_t duplicates = 0, not_in_capsule = 0, flagged_corrupt = 0;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> missing_ranges;
   std::vector<Mismatch> mismatches;                                  // the first kListedMismatches
+  std::vector<Duplicate> duplicate_copies;                           // the first kListedMismatches
   std::optional<double> backfill_delay_p50_s, backfill_delay_max_s;  // none backfilled: nullopt
   std::optional<std::uint32_t> capsule_last_sequence;  // the log's newest sample (none: empty)
   [[nodiscard]] bool ok() const { return mismatched == 0 && capsule_conflicts == 0; }
