@@ -4,19 +4,27 @@ namespace ridanet::relay {
 
 SampleLedger::Outcome SampleLedger::on_sample(std::uint32_t sequence, TimeNs sample_time_ns,
                                               TimeNs arrival_ns, bool backfilled) {
-  if (sequence >= delivered_.size()) {
-    delivered_.resize(static_cast<std::size_t>(sequence) + 1, false);
+  if (sequence >= copies_.size()) {
+    copies_.resize(static_cast<std::size_t>(sequence) + 1, 0);
     time_.resize(static_cast<std::size_t>(sequence) + 1, 0);
   }
-  if (delivered_[sequence]) {
+  std::uint8_t& came = copies_[sequence];
+  const std::uint8_t kind = backfilled ? kBackfill : kLive;
+  if (came != 0) {
+    const bool first_of_kind = (came & kind) == 0;
+    came |= kind;
     if (backfilled) {
       ++redundant_backfill_;
       return Outcome::redundant_backfill;
     }
+    if (first_of_kind) {
+      ++overtaken_live_;
+      return Outcome::overtaken_live;
+    }
     ++duplicates_;
     return Outcome::duplicate;
   }
-  delivered_[sequence] = true;
+  came = kind;
   time_[sequence] = sample_time_ns;
   ++delivered_count_;
   if (backfilled)
@@ -35,12 +43,13 @@ SampleLedgerStats SampleLedger::stats() const {
   s.missing = s.known_sent - delivered_count_;
   s.duplicates = duplicates_;
   s.redundant_backfill = redundant_backfill_;
+  s.overtaken_live = overtaken_live_;
   s.latency = summarise_latency(latencies_ns_);
   return s;
 }
 
 bool SampleLedger::delivered(std::uint32_t sequence) const {
-  return sequence < delivered_.size() && delivered_[sequence];
+  return sequence < copies_.size() && copies_[sequence] != 0;
 }
 
 std::vector<SequenceRange> SampleLedger::missing_ranges(TimeNs older_than_ns,
@@ -51,7 +60,7 @@ std::vector<SequenceRange> SampleLedger::missing_ranges(TimeNs older_than_ns,
   constexpr std::int64_t kNone = -1;
   std::int64_t open = kNone;  // first sequence of the gap being walked
   for (std::uint32_t s = 0; s <= *highest_ && out.size() < max_ranges; ++s) {
-    if (!delivered_[s]) {
+    if (copies_[s] == 0) {
       if (open == kNone) open = s;
       continue;
     }

@@ -140,9 +140,12 @@ void SurfaceBridge::deliver(relay::Direction d, std::span<const uint8_t> payload
     const auto outcome = ledger_.on_sample(out.sample.sequence_number,
                                            static_cast<relay::TimeNs>(out.sample.sample_time_ns),
                                            arrival_ns, pkt.backfill);
-    // A second answer to a range asked again is not delivered again (nor logged: the log is
-    // what was delivered); the ledger counts it apart from duplicates.
-    if (outcome == relay::SampleLedger::Outcome::redundant_backfill) continue;
+    // A second answer to a range asked again, and a live copy its backfill overtook, are not
+    // delivered again (nor logged: the log is what was delivered); the ledger counts them apart
+    // from duplicates (relay/sample_ledger.hpp).
+    if (outcome == relay::SampleLedger::Outcome::redundant_backfill ||
+        outcome == relay::SampleLedger::Outcome::overtaken_live)
+      continue;
     out.status = outcome == relay::SampleLedger::Outcome::duplicate
                      ? IntegrityStatus::INTEGRITY_DUPLICATE
                      : IntegrityStatus::INTEGRITY_OK;
@@ -192,12 +195,13 @@ void SurfaceBridge::log_final(relay::TimeNs now_ns) {
   fmt::print(stderr,
              "surface bridge at {:.3f} s: samples known sent {} delivered {} (backfill {}) "
              "missing {} duplicates {}; packets ok {} bad {}; motor status {}; backfill "
-             "requests {} (asked again {}, redundant answers {}, round trip {}, timeout "
+             "requests {} (asked again {}, redundant answers {}, live copies overtaken {}, round "
+             "trip {}, timeout "
              "{:.2f} s); latency (model time, sample to surface; the lag behind the wall clock is "
              "apart) p50 {:.2f} p99 {:.2f} max {:.2f} ms\n",
              static_cast<double>(now_ns) * 1e-9, st.known_sent, st.delivered, st.delivered_backfill,
              st.missing, st.duplicates, packets_ok_, packets_bad_crc_, statuses_,
-             backfill_requests_, asker_.reasks(), st.redundant_backfill,
+             backfill_requests_, asker_.reasks(), st.redundant_backfill, st.overtaken_live,
              asker_.srtt_ns()
                  ? fmt::format("{:.2f} s", static_cast<double>(*asker_.srtt_ns()) * 1e-9)
                  : std::string("not measured"),

@@ -1,6 +1,7 @@
 // The surface's per-sample ledger: first copies delivered, later ones duplicates, backfilled
-// copies counted apart, gaps reported (for backfill requests) only once the samples after them
-// are old enough, and latency taken from live first copies only.
+// copies and live copies their backfill overtook counted apart, gaps reported (for backfill
+// requests) only once the samples after them are old enough, and latency taken from live first
+// copies only.
 #include <gtest/gtest.h>
 
 #include "relay/sample_ledger.hpp"
@@ -37,10 +38,12 @@ TEST(SampleLedger, CountsGapsDuplicatesAndBackfill) {
   EXPECT_EQ(gaps[1].first, 7u);
   EXPECT_EQ(gaps[1].size(), 1u);
   EXPECT_EQ(l.missing_ranges(2000 * kMs, 1).size(), 1u);
-  // Backfill fills 3 and 4; a late live copy of 4 is then a duplicate.
+  // Backfill fills 3 and 4; a late live copy of 4 (a relay held it past the gap's age) is then
+  // overtaken, and only a second live copy of it is a duplicate.
   EXPECT_EQ(l.on_sample(3, 600 * kMs, 5000 * kMs, true), SampleLedger::Outcome::delivered);
   EXPECT_EQ(l.on_sample(4, 800 * kMs, 5000 * kMs, true), SampleLedger::Outcome::delivered);
-  EXPECT_EQ(l.on_sample(4, 800 * kMs, 5100 * kMs, false), SampleLedger::Outcome::duplicate);
+  EXPECT_EQ(l.on_sample(4, 800 * kMs, 5100 * kMs, false), SampleLedger::Outcome::overtaken_live);
+  EXPECT_EQ(l.on_sample(4, 800 * kMs, 5150 * kMs, false), SampleLedger::Outcome::duplicate);
   // A second answer re-sending 3 (the range was asked again) is redundant, not a duplicate.
   EXPECT_EQ(l.on_sample(3, 600 * kMs, 5200 * kMs, true), SampleLedger::Outcome::redundant_backfill);
   st = l.stats();
@@ -49,6 +52,7 @@ TEST(SampleLedger, CountsGapsDuplicatesAndBackfill) {
   EXPECT_EQ(st.missing, 1u);
   EXPECT_EQ(st.duplicates, 2u);
   EXPECT_EQ(st.redundant_backfill, 1u);
+  EXPECT_EQ(st.overtaken_live, 1u);
   EXPECT_EQ(st.latency.count, 7u) << "backfilled copies must not count as latency";
   EXPECT_TRUE(l.delivered(3));
   EXPECT_FALSE(l.delivered(7));
