@@ -99,7 +99,19 @@ const ConservativeStation::FrameMark* ConservativeStation::FrameMarks::ack_at(
 class ConservativeStation::CheckingSink final : public StationSink {
  public:
   CheckingSink(ConservativeStation& self, StationSink& out) : self_(self), out_(out) {}
-  void transmit(const AirFrame& frame) override {
+  void transmit(const AirFrame& sent) override {
+    // A neighbour counted gone when this frame was decided does not hear it.
+    AirFrame stamped;
+    const AirFrame* out = &sent;
+    for (const auto& [index, v] : self_.neighbours_) {
+      if (sent.start_ns < v.deaf_from_ns || sent.start_ns > v.deaf_through_ns) continue;
+      if (out == &sent) {
+        stamped = sent;
+        out = &stamped;
+      }
+      stamped.deaf_stations.push_back(index);
+    }
+    const AirFrame& frame = *out;
     ++self_.c_.frames_sent;
     if (self_.published_ && frame.start_ns < self_.published_->promise.any_ns) {
       if (self_.c_.promise_violations++ == 0) {
@@ -162,6 +174,9 @@ void ConservativeStation::end_void(NeighbourView& v) const {
   if (!v.voided) return;
   v.voided = false;
   v.silent_through_ns = std::max(v.silent_through_ns, void_horizon());
+  // And what it decided meanwhile is not heard by it, up to the same horizon (the void cut
+  // the link both ways).
+  if (v.deaf_from_ns != kNever) v.deaf_through_ns = v.silent_through_ns;
 }
 
 void ConservativeStation::on_promise(PromiseMessage m) {
@@ -180,6 +195,16 @@ void ConservativeStation::on_frame(const AirFrame& frame) {
   if (frame.station == assumed_ack_.station && frame.start_ns == assumed_ack_.start_ns &&
       ack_sequence_of(frame.psdu) >= 0)
     return;  // its engine has it already (assume_ack)
+  if (std::find(frame.deaf_stations.begin(), frame.deaf_stations.end(), config_.index) !=
+      frame.deaf_stations.end()) {
+    // Its sender counted this station gone when it decided the frame: in the run's history
+    // this station was not there to hear it (nor to answer: its ACK would be in the void
+    // there). What its neighbours may do because of it still follows from the frame.
+    ++c_.frames_deaf;
+    record(frame);
+    touch();
+    return;
+  }
   if (const NeighbourView* n = find(frame.station)) {
     const NeighbourView& v = *n;
     const TimeNs silent = v.voided ? void_horizon() : v.silent_through_ns;
@@ -259,7 +284,10 @@ void ConservativeStation::set_present(int neighbour, bool present, TimeNs now_ns
   }
   if (present || !was) return;
   assume_ack(neighbour);
-  // Its promise is void: decisions beyond it go ahead from the next step on.
+  // Its promise is void: decisions beyond it go ahead from the next step on, and the frames
+  // they lead to are not heard by it (end_void closes the window).
+  v.deaf_from_ns = v.last.promise.any_ns;
+  v.deaf_through_ns = kNever;
   if (v.last.promise.any_ns != kNever && v.last.promise.any_ns <= end_ns_) {
     c_.voids.push_back({neighbour, v.last.promise.any_ns - 1, v.last.promise.any_ns - 1});
     open_voids_.push_back(c_.voids.size() - 1);
@@ -476,10 +504,18 @@ PromiseShape ConservativeStation::reacting_shape(const PromiseMessage& m) const 
   if (!m.derived || a.from < 0) return m.shape;
   bool vouched = false;
   if (m.station == config_.index) {
-    vouched =
-        all_can_vouch(m) &&
-        ack_vouched(m, m.station,
-                    bounds_of(m, acked_shape(m.shape), self_inputs(), m.station).first.any_ns);
+    // Asked on every step (unhandled_reaction_end) and for every message judged: computed once
+    // for what it rests on (the message, the views, the frames held: all move generation_ or
+    // refresh the views).
+    const SelfVouchKey key{&m, generation_, refreshes_};
+    if (!(self_vouch_key_ == key)) {
+      self_vouched_ =
+          all_can_vouch(m) &&
+          ack_vouched(m, m.station,
+                      bounds_of(m, acked_shape(m.shape), self_inputs(), m.station).first.any_ns);
+      self_vouch_key_ = key;
+    }
+    vouched = self_vouched_;
   } else if (const NeighbourView* v = known(m.station)) {
     vouched = v->ack_vouched;
   }
@@ -574,6 +610,7 @@ PromiseInputs ConservativeStation::self_inputs() const {
 void ConservativeStation::refresh() {
   if (!dirty_) return;
   dirty_ = false;
+  ++refreshes_;
   settled_valid_ = false;  // the views change below
   const Promise never = never_promise();
   const PromiseShape shape = own_shape();

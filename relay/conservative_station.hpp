@@ -93,6 +93,9 @@ struct ConservativeCounters {
   // ACKs its engine was handed as decoded because their sender's promise went void while its
   // own published message still awaited them (assume_ack): what a neighbour may have vouched.
   std::uint64_t acks_assumed = 0;
+  // Frames of a neighbour that it decided while it counted this station gone (their
+  // deaf_stations name it): not heard (see on_frame).
+  std::uint64_t frames_deaf = 0;
 };
 
 class ConservativeStation {
@@ -194,6 +197,11 @@ class ConservativeStation {
     bool voided = false;       // its promise was void, and it has not come back since
     // Decided without it up to here (voided: up to decided_ns_, which grows while it is gone).
     TimeNs silent_through_ns = std::numeric_limits<TimeNs>::min();
+    // Its own frames starting in [deaf_from_ns, deaf_through_ns] were decided while this one
+    // counted it gone: it does not hear them (AirFrame::deaf_stations). The last void only:
+    // frames go out in order of their starts, so an earlier window is past.
+    TimeNs deaf_from_ns = std::numeric_limits<TimeNs>::max();
+    TimeNs deaf_through_ns = std::numeric_limits<TimeNs>::max();
     PromiseMessage last;
     Promise view;    // derived: the latest promise its message and what we know allow
     Promise others;  // the same for its data frames to a station other than its next hop
@@ -306,6 +314,16 @@ class ConservativeStation {
   // The derived views are recomputed only when something they rest on moved (touch()); a
   // message is judged again only when they or what it has decided moved (generation_).
   bool dirty_ = true;
+  std::uint64_t refreshes_ = 0;
+  // reacting_shape's answer for its own message, and what it was computed from.
+  struct SelfVouchKey {
+    const PromiseMessage* message = nullptr;
+    std::uint64_t generation = ~std::uint64_t{0};
+    std::uint64_t refreshes = 0;
+    friend bool operator==(const SelfVouchKey&, const SelfVouchKey&) = default;
+  };
+  mutable SelfVouchKey self_vouch_key_;
+  mutable bool self_vouched_ = false;
   std::uint64_t generation_ = 0;
   std::uint64_t taken_generation_ = ~std::uint64_t{0};
   void touch() {

@@ -49,6 +49,10 @@ struct AirFrame {
   double tx_power_dbm = 0.0;
   int channel = 0;
   std::vector<std::uint8_t> psdu;  // real 802.15.4 PSDU with FCS
+  // Stations that do not hear it: its sender had counted them gone (their promise void) when
+  // it decided the frame, so it was decided as if they were not there (docs/station.md, "A
+  // void cuts the link both ways"). Empty but over DDS while a liveliness is lost.
+  std::vector<int> deaf_stations;
   [[nodiscard]] TimeNs end_ns() const { return start_ns + airtime_ns; }
 };
 

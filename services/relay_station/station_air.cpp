@@ -145,6 +145,7 @@ StationAir::StationAir(bus::Participant& p, const relay::StationConfig& cfg, Doo
       a.tx_power_dbm = f.tx_power_dbm;
       a.channel = f.channel;
       a.psdu = f.psdu;
+      a.deaf_stations.assign(f.deaf_station.begin(), f.deaf_station.end());
       h.frame = std::move(a);
     }
     {
@@ -182,6 +183,7 @@ void StationAir::transmit(const relay::AirFrame& f, const relay::PromiseMessage&
   r.tx_power_dbm = static_cast<float>(f.tx_power_dbm);
   r.channel = static_cast<uint8_t>(f.channel);
   r.psdu = f.psdu;
+  r.deaf_station.assign(f.deaf_stations.begin(), f.deaf_stations.end());
   put_promise(r, promise);
   writer_.write(r);
 }

@@ -272,9 +272,10 @@ struct StationHost::Impl {
         fmt::print(stderr,
                    "station {} promise-only messages: {} for a need, {} for a waiting "
                    "neighbour, {} unasked (a leap), {} forced (first, keep-alive); {} frames "
-                   "not heard (sent in a void)\n",
+                   "not heard (sent in a void), {} not heard (decided while their sender counted "
+                   "it gone); {} ACKs assumed (their sender went void)\n",
                    st.station_id, c.messages_for_need, c.messages_for_waiter, c.messages_for_leap,
-                   c.messages_forced, c.frames_in_void);
+                   c.messages_forced, c.frames_in_void, c.frames_deaf, c.acks_assumed);
         if (c.promise_violations > 0)
           fmt::print(stderr,
                      "station {} first promise violation: a frame at {:.6f} s under a promise "

@@ -419,8 +419,9 @@ TEST(Replay, RefusesBytesThatAreNotTheType) {
     // in_flight and digimesh P+88, two u64 from P+96, address P+112, the next hops (two i32)
     // at P+116 and P+120, reroute_ns (u64) at P+128, the three input sequences' lengths
     // (empty) at P+136, P+140, P+144, then the awaited ACK: its sender (i32) at P+148, three
-    // octets, a double at P+160 and four u64 from P+168 to P+200.
-    const std::size_t body = (36 + psdu_len + 7) / 8 * 8 + 200;
+    // octets, a double at P+160 and four u64 from P+168 to P+200; last the deaf stations'
+    // sequence length (empty) at P+200.
+    const std::size_t body = (36 + psdu_len + 7) / 8 * 8 + 204;
     std::vector<uint8_t> d(4 + body, 0);
     d[1] = 0x01;                                 // XCDR1 little-endian
     d[4 + 32] = static_cast<uint8_t>(psdu_len);  // psdu length (body offset 32)

@@ -665,5 +665,64 @@ TEST(ConservativeStation, FramesOfANeighbourFromItsVoidAreNotHeard) {
   EXPECT_EQ(st.engine().counters(st.decided_ns()).rx_late, 0u);
 }
 
+// The mirror of the rule above: what a station decided while it counted a neighbour gone names
+// that neighbour (AirFrame::deaf_stations), which does not hear it; once the neighbour is back,
+// frames past the horizon that return fixes are heard again. The BHA's station 0 sends its
+// packets to station 1, which freezes (its last promise 300 ms) and comes back.
+TEST(ConservativeStation, FramesDecidedWhileItCountedANeighbourGoneAreNotHeardByIt) {
+  const Scenario sc = pipe_string(3);
+  const auto cfgs = derive_station_configs(sc);
+  const auto sp = synthetic_stream_for(sc);
+  const TimeNs d = 4'000'000'000;
+  StreamAccounting acc(
+      sp.stream_id, 5'000'000'000,
+      [expected = SyntheticSource(sp)](std::uint32_t seq) { return expected.packet_bytes(seq); });
+  SourceSubmitter bha(sp, d, acc);
+  ConservativeStation st(cfgs[0], 0, d, &bha);
+  for (const Neighbour& nb : cfgs[0].neighbours) st.set_present(nb.index, true, 0);
+  const auto promise = [&](int from, TimeNs t) {
+    PromiseMessage m;  // a keep-alive: the promise alone counts
+    m.station = from;
+    m.promise = Promise{t, t, t};
+    st.on_promise(m);
+  };
+  constexpr TimeNs kFrozen = 300'000'000;
+  promise(1, kFrozen);
+  promise(2, d);
+  Collect sink;
+  st.step(d, sink);
+  ASSERT_LT(st.decided_ns(), kFrozen) << "held back by station 1's promise";
+  const std::size_t before = sink.frames.size();
+  st.set_present(1, false, kFrozen);  // its lease ran out
+  st.step(2'000'000'000, sink);
+  ASSERT_GE(st.decided_ns(), 1'900'000'000) << "goes ahead without station 1";
+  ASSERT_GT(sink.frames.size(), before) << "it sent nothing without station 1: proves nothing";
+  for (std::size_t i = 0; i < sink.frames.size(); ++i) {
+    const AirFrame& f = sink.frames[i];
+    const bool deaf = f.start_ns >= kFrozen;
+    EXPECT_EQ(f.deaf_stations, deaf ? std::vector<int>{1} : std::vector<int>{})
+        << "frame " << i << " at " << f.start_ns;
+  }
+  // Station 1, thawed, hears none of them (it receives no frame, so it sends no ACK).
+  ConservativeStation thawed(cfgs[1], 0, d);
+  for (const Neighbour& nb : cfgs[1].neighbours) thawed.set_present(nb.index, true, 0);
+  for (std::size_t i = before; i < sink.frames.size(); ++i) thawed.on_frame(sink.frames[i]);
+  EXPECT_EQ(thawed.counters().frames_deaf, sink.frames.size() - before);
+  // Back: its frames after the returned horizon are heard again.
+  promise(1, d);
+  const TimeNs back_at = st.decided_ns();
+  const std::size_t after_return = sink.frames.size();
+  st.step(d, sink);
+  std::size_t heard_again = 0;
+  for (std::size_t i = after_return; i < sink.frames.size(); ++i) {
+    const AirFrame& f = sink.frames[i];
+    if (f.start_ns > back_at + kJoinHorizon_ns * 3) {
+      EXPECT_TRUE(f.deaf_stations.empty()) << "frame " << i << " at " << f.start_ns;
+      ++heard_again;
+    }
+  }
+  EXPECT_GT(heard_again, 0u) << "no frame after the return: proves nothing";
+}
+
 }  // namespace
 }  // namespace ridanet::relay
