@@ -426,8 +426,15 @@ struct StationHost::Impl {
     const auto start = wait_for_start(late);
     if (!start) return exit_code;
     const ModelClock clock = *start;
-    // Wait for the epoch itself without spinning (the doorbell may ring meanwhile).
-    while (!stop && monotonic_ns() < clock.epoch_ns()) bell.wait_until(steady_at(clock.epoch_ns()));
+    // Wait for the epoch itself without spinning (the doorbell may ring meanwhile), alive: on a
+    // host whose clock is behind the launcher's the epoch lies up to that offset ahead, and
+    // a silent lease there would make its neighbours, already running, go ahead without it.
+    while (!stop && monotonic_ns() < clock.epoch_ns()) {
+      write_keepalives(monotonic_ns());
+      int64_t wake = clock.epoch_ns();
+      for (auto& h : stations) wake = std::min(wake, h->air->next_keepalive_mono_ns());
+      bell.wait_until(steady_at(wake));
+    }
     if (stop) return 0;
     // Every station of a run starts at model time 0. A restarted one joins two join horizons
     // and a delivery margin past where the run is now: its neighbours, promising no further

@@ -5,7 +5,8 @@
 // accounting, a relay killed -9 on the middle host is routed around, every host's clock was
 // measured and agrees, and every frame on the bridge stays between the hosts' addresses. A
 // secured Fast string across the hosts delivers; --secure is refused for the other vendors; a
-// host whose clock runs ahead of the start's lead is refused (a time namespace shifts it).
+// host whose clock runs 2 s behind still gives the virtual air's run, and one that runs ahead of
+// the start's lead is refused (a time namespace shifts their clocks).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <net/if.h>
@@ -253,6 +254,55 @@ TEST(ThreeHostsExternal, SomethingElseStartsTheMiddleHostFromTheWrittenCommands)
   int external = 0;
   for (const auto& p : procs["processes"]) external += p.value("external", false) ? 1 : 0;
   EXPECT_EQ(external, 2);  // relay-2 and relay-3
+}
+
+// The exact air across hosts needs no common wall clock once the run has started: h1's
+// processes run 2 s behind (a time namespace), so its stations decide 2 s late and their
+// neighbours wait for their promises; the run is still the virtual air's, counter for counter
+// (docs/hosts.md, "a host whose clock is behind"). Paced (the default), so the lag is felt.
+TEST(ThreeHostsClock, AHostBehindStillGivesTheVirtualAirsRun) {
+  const auto dir = fresh_dir("behind");
+  const auto path = hosts_copy(dir, [](std::string& h) {
+    const std::string key = "netns = \"ridanet-h1\"\n";
+    const auto at = h.find(key);
+    ASSERT_NE(at, std::string::npos);
+    h.insert(at + key.size(),
+             "exec_prefix = [\"unshare\", \"--time\", \"--monotonic\", \"-2\", \"--fork\", "
+             "\"--kill-child\", \"--\"]\n");
+  });
+  auto args = up_args("mixed", dir, path, "8");
+  args.push_back("--quiet");
+  ChildProcess up(args, (dir / "up.log").string());
+  ASSERT_TRUE(up.wait_exit(90s)) << "ridanet up did not finish";
+  ASSERT_TRUE(WIFEXITED(up.exit_status()) && WEXITSTATUS(up.exit_status()) == 0)
+      << slurp((dir / "up.log").string());
+  const auto d = nlohmann::json::parse(slurp((dir / "summary.json").string()));
+  // The same string in the virtual air: the hosts file changes where stations run, not what
+  // they are.
+  const auto vdir = dir / "virtual";
+  const auto r = test_support::run_ridanet(
+      "up --air virtual --stations 6 --spacing-m 27.42 --pipe-id-mm 108.6 --source synthetic "
+      "--rate-hz 5 --duration 8 --quiet --summary " +
+      (vdir / "summary.json").string() + " --run-dir " + (vdir / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto v = nlohmann::json::parse(slurp((vdir / "summary.json").string()));
+  for (const char* k : {"sent", "delivered", "missing", "in_flight"})
+    EXPECT_EQ(d.at(k), v.at(k)) << k;
+  ASSERT_EQ(d.at("stations").size(), v.at("stations").size());
+  for (std::size_t i = 0; i < v.at("stations").size(); ++i)
+    EXPECT_EQ(d["stations"][i].at("retries"), v["stations"][i].at("retries")) << "station " << i;
+  EXPECT_EQ(d.at("latency_ms").at("p50"), v.at("latency_ms").at("p50"));
+  EXPECT_EQ(d.at("latency_ms").at("p99"), v.at("latency_ms").at("p99"));
+  EXPECT_EQ(d.at("fidelity").at("promise_violations").get<uint64_t>(), 0u);
+  EXPECT_EQ(d.at("fidelity").at("frames_late").get<uint64_t>(), 0u);
+  EXPECT_GE(v.at("delivered").get<uint64_t>(), 15u) << "nothing carried: proves nothing";
+  double behind_s = 0.0;
+  for (const auto& h : d.at("run").at("hosts"))
+    if (h.at("host") == "h1") behind_s = h.at("clock_ahead_s").get<double>();
+  std::printf("h1 %.2f s ahead (a lower bound); max lag %.3f s; sent %llu delivered %llu\n",
+              behind_s, d.at("run").at("max_lag_s").get<double>(),
+              static_cast<unsigned long long>(d["sent"].get<uint64_t>()),
+              static_cast<unsigned long long>(d["delivered"].get<uint64_t>()));
 }
 
 TEST(ThreeHostsClock, AHostFarAheadIsRefused) {
