@@ -33,12 +33,17 @@ struct Recorder : StationSink {
   void event(const StationEvent& e) override { events.push_back(e); }
 };
 
-std::vector<StationConfig> two_stations() {
+// n stations of the default scenario, the radio alone (no UART): timings are pure 802.15.4.
+std::vector<StationConfig> radio_only_stations(int n) {
   Scenario s = default_scenario();
-  s.stations = 2;
+  s.stations = n;
   StationConfigOptions o;
-  o.uart = false;  // the radio alone: timings are pure 802.15.4
+  o.uart = false;
   return derive_station_configs(s, o);
+}
+
+std::vector<StationConfig> two_stations() {
+  return radio_only_stations(2);
 }
 
 // Runs a station alone until it has nothing left to do before `until`.
@@ -389,11 +394,7 @@ TEST(Station, AllHopsWithoutLivelinessHoldTheQueueWithoutSpinning) {
 // turnaround, 802.15.4-2006 7.5.6.4). A BHA whose nearest hop never answers: its frames go to
 // station 1 until two of them have failed (failures_before_reroute), then to station 2.
 TEST(Station, ARouteChangeComesNoSoonerThanThePromisedReroute) {
-  Scenario sc = default_scenario();
-  sc.stations = 3;
-  StationConfigOptions o;
-  o.uart = false;
-  const auto cfgs = derive_station_configs(sc, o);
+  const auto cfgs = radio_only_stations(3);
   ASSERT_EQ(cfgs[0].route.failures_before_reroute, 2);
   Station bha(cfgs[0]);
   const PromiseShape before = bha.promise_shape(kNever, kNever);
@@ -428,11 +429,7 @@ TEST(Station, ARouteChangeComesNoSoonerThanThePromisedReroute) {
 // turnaround after the frame) is gone from the sender's own bounds, and what stays is the next
 // queued frame's CSMA after the ACK, if there is one.
 TEST(Station, ADataFrameOnTheAirPublishesTheAckItAwaits) {
-  Scenario sc = default_scenario();
-  sc.stations = 2;
-  StationConfigOptions o;
-  o.uart = false;
-  const auto cfgs = derive_station_configs(sc, o);
+  const auto cfgs = radio_only_stations(2);
   for (const int queued : {1, 2}) {
     Station bha(cfgs[0]);
     EXPECT_EQ(bha.promise_shape(kNever, kNever).ack.from, -1) << "nothing on the air yet";

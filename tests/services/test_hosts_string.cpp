@@ -256,20 +256,26 @@ TEST(ThreeHostsExternal, SomethingElseStartsTheMiddleHostFromTheWrittenCommands)
   EXPECT_EQ(external, 2);  // relay-2 and relay-3
 }
 
+// The hosts file with h1's processes in a time namespace whose CLOCK_MONOTONIC is shifted by
+// `seconds` (unshare --time; negative: behind).
+std::string h1_clock_shifted(const fs::path& dir, int seconds) {
+  return hosts_copy(dir, [seconds](std::string& h) {
+    const std::string key = "netns = \"ridanet-h1\"\n";
+    const auto at = h.find(key);
+    ASSERT_NE(at, std::string::npos);
+    h.insert(at + key.size(), "exec_prefix = [\"unshare\", \"--time\", \"--monotonic\", \"" +
+                                  std::to_string(seconds) +
+                                  "\", \"--fork\", \"--kill-child\", \"--\"]\n");
+  });
+}
+
 // The exact air across hosts needs no common wall clock once the run has started: h1's
 // processes run 2 s behind (a time namespace), so its stations decide 2 s late and their
 // neighbours wait for their promises; the run is still the virtual air's, counter for counter
 // (docs/hosts.md, "a host whose clock is behind"). Paced (the default), so the lag is felt.
 TEST(ThreeHostsClock, AHostBehindStillGivesTheVirtualAirsRun) {
   const auto dir = fresh_dir("behind");
-  const auto path = hosts_copy(dir, [](std::string& h) {
-    const std::string key = "netns = \"ridanet-h1\"\n";
-    const auto at = h.find(key);
-    ASSERT_NE(at, std::string::npos);
-    h.insert(at + key.size(),
-             "exec_prefix = [\"unshare\", \"--time\", \"--monotonic\", \"-2\", \"--fork\", "
-             "\"--kill-child\", \"--\"]\n");
-  });
+  const auto path = h1_clock_shifted(dir, -2);
   auto args = up_args("mixed", dir, path, "8");
   args.push_back("--quiet");
   ChildProcess up(args, (dir / "up.log").string());
@@ -309,14 +315,7 @@ TEST(ThreeHostsClock, AHostFarAheadIsRefused) {
   // h1's processes run in a time namespace whose CLOCK_MONOTONIC is 5 s ahead (unshare
   // --time): far past the start's 0.3 s lead.
   const auto dir = fresh_dir("clock");
-  const auto path = hosts_copy(dir, [](std::string& h) {
-    const std::string key = "netns = \"ridanet-h1\"\n";
-    const auto at = h.find(key);
-    ASSERT_NE(at, std::string::npos);
-    h.insert(at + key.size(),
-             "exec_prefix = [\"unshare\", \"--time\", \"--monotonic\", \"5\", \"--fork\", "
-             "\"--kill-child\", \"--\"]\n");
-  });
+  const auto path = h1_clock_shifted(dir, 5);
   auto args = up_args("cyclonedds", dir, path, "5");
   ChildProcess up(args, (dir / "up.log").string());
   ASSERT_TRUE(up.wait_exit(60s));
