@@ -10,6 +10,7 @@
 #include <functional>
 #include <mutex>
 #include <optional>
+#include <string>
 
 #include "ridanet/types.hpp"
 #include "services/bus/participant.hpp"
@@ -28,7 +29,8 @@ class RunFollower {
   // True once the launcher's run-control writer was matched and is no longer (the launcher
   // ended): nobody is left to stop this process, e.g. on a host the launcher did not start.
   bool launcher_gone() const;
-  // The run's clock once it runs (nullopt before).
+  // The run's clock once it runs (nullopt before), on this host's own CLOCK_MONOTONIC: the
+  // epoch shifted by what the run control gives for the host RIDANET_HOST_INDEX names.
   std::optional<ModelClock> clock() const;
 
   // Blocks until the run starts (its clock), stops or `stop` is set (nullopt). `idle` runs at
@@ -43,7 +45,9 @@ class RunFollower {
   void notify();
 
  private:
+  [[nodiscard]] ModelClock clock_of(const RunControl& rc) const;
   uint32_t run_id_;
+  int host_;  // RIDANET_HOST_INDEX: its host in the hosts file (-1: not placed on one)
   std::function<void()> on_change_;
   mutable std::mutex mu_;
   std::condition_variable cv_;

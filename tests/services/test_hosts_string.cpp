@@ -5,8 +5,8 @@
 // accounting, a relay killed -9 on the middle host is routed around, every host's clock was
 // measured and agrees, and every frame on the bridge stays between the hosts' addresses. A
 // secured Fast string across the hosts delivers; --secure is refused for the other vendors; a
-// host whose clock runs 2 s behind still gives the virtual air's run, and one that runs ahead of
-// the start's lead is refused (a time namespace shifts their clocks).
+// host whose clock runs 2 s behind or 5 s ahead (a time namespace shifts it) still gives the
+// virtual air's run, the launcher sending it the epoch shifted by what it measured.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <net/if.h>
@@ -269,13 +269,14 @@ std::string h1_clock_shifted(const fs::path& dir, int seconds) {
   });
 }
 
-// The exact air across hosts needs no common wall clock once the run has started: h1's
-// processes run 2 s behind (a time namespace), so its stations decide 2 s late and their
-// neighbours wait for their promises; the run is still the virtual air's, counter for counter
-// (docs/hosts.md, "a host whose clock is behind"). Paced (the default), so the lag is felt.
-TEST(ThreeHostsClock, AHostBehindStillGivesTheVirtualAirsRun) {
-  const auto dir = fresh_dir("behind");
-  const auto path = h1_clock_shifted(dir, -2);
+// The exact air across hosts needs no common wall clock: h1's processes run with their
+// CLOCK_MONOTONIC shifted by `shift_s` (a time namespace), the launcher measures that before the
+// start and sends h1 the epoch shifted by it (docs/hosts.md), and the run is the virtual air's,
+// counter for counter. Paced (the default): an unshifted epoch 2 s late kept the string 2 s
+// behind the wall clock, one 5 s early made h1's stations join late (at a model time past 0).
+void expect_virtual_airs_run_with_h1_shifted(int shift_s) {
+  const auto dir = fresh_dir("shifted_" + std::to_string(shift_s));
+  const auto path = h1_clock_shifted(dir, shift_s);
   auto args = up_args("mixed", dir, path, "8");
   args.push_back("--quiet");
   ChildProcess up(args, (dir / "up.log").string());
@@ -302,26 +303,26 @@ TEST(ThreeHostsClock, AHostBehindStillGivesTheVirtualAirsRun) {
   EXPECT_EQ(d.at("fidelity").at("promise_violations").get<uint64_t>(), 0u);
   EXPECT_EQ(d.at("fidelity").at("frames_late").get<uint64_t>(), 0u);
   EXPECT_GE(v.at("delivered").get<uint64_t>(), 15u) << "nothing carried: proves nothing";
-  double behind_s = 0.0;
+  double ahead_s = 0.0;
   for (const auto& h : d.at("run").at("hosts"))
-    if (h.at("host") == "h1") behind_s = h.at("clock_ahead_s").get<double>();
-  std::printf("h1 %.2f s ahead (a lower bound); max lag %.3f s; sent %llu delivered %llu\n",
-              behind_s, d.at("run").at("max_lag_s").get<double>(),
-              static_cast<unsigned long long>(d["sent"].get<uint64_t>()),
-              static_cast<unsigned long long>(d["delivered"].get<uint64_t>()));
+    if (h.at("host") == "h1") ahead_s = h.at("clock_ahead_s").get<double>();
+  // Measured one way: the shift less the reports' latency.
+  EXPECT_NEAR(ahead_s, shift_s, 0.1) << d["run"].dump(2);
+  // Started together: no station waited out the offset at the start.
+  EXPECT_LT(d.at("run").at("max_lag_s").get<double>(), 0.5) << d["run"].dump(2);
+  std::printf(
+      "h1 shifted %+d s, measured %+.4f s ahead; max lag %.3f s; sent %llu delivered %llu\n",
+      shift_s, ahead_s, d.at("run").at("max_lag_s").get<double>(),
+      static_cast<unsigned long long>(d["sent"].get<uint64_t>()),
+      static_cast<unsigned long long>(d["delivered"].get<uint64_t>()));
 }
 
-TEST(ThreeHostsClock, AHostFarAheadIsRefused) {
-  // h1's processes run in a time namespace whose CLOCK_MONOTONIC is 5 s ahead (unshare
-  // --time): far past the start's 0.3 s lead.
-  const auto dir = fresh_dir("clock");
-  const auto path = h1_clock_shifted(dir, 5);
-  auto args = up_args("cyclonedds", dir, path, "5");
-  ChildProcess up(args, (dir / "up.log").string());
-  ASSERT_TRUE(up.wait_exit(60s));
-  EXPECT_TRUE(WIFEXITED(up.exit_status()) && WEXITSTATUS(up.exit_status()) == 1);
-  const auto log = slurp((dir / "up.log").string());
-  EXPECT_NE(log.find("refusing to start: host 'h1' runs at least"), std::string::npos) << log;
+TEST(ThreeHostsClock, AHostBehindStillGivesTheVirtualAirsRun) {
+  expect_virtual_airs_run_with_h1_shifted(-2);
+}
+
+TEST(ThreeHostsClock, AHostFarAheadStillGivesTheVirtualAirsRun) {
+  expect_virtual_airs_run_with_h1_shifted(5);
 }
 
 }  // namespace

@@ -77,7 +77,10 @@ ClockOffsetProbe::Station ahead(double s) {
   return {static_cast<int64_t>(s * 1e9), 3};
 }
 
-TEST(ClockVerdict, RefusesAHostAheadByTheStartLeadWarnsAboveTenMilliseconds) {
+// A host ahead or behind is measured (the largest report - receipt over its stations) and said
+// above 10 ms; its processes are sent the epoch shifted by it (services/kit/run_follower.hpp),
+// so only a host that never reported is refused.
+TEST(ClockVerdict, MeasuresEachHostWarnsAboveTenMillisecondsRefusesOnlyTheUnmeasured) {
   const std::vector<std::string> hosts = {"a", "b"};
   const std::vector<std::pair<int, int>> blocks = {{0, 1}, {2, 3}};
   auto v =
@@ -89,9 +92,11 @@ TEST(ClockVerdict, RefusesAHostAheadByTheStartLeadWarnsAboveTenMilliseconds) {
   v = judge_clocks({{0, ahead(0)}, {2, ahead(-0.5)}}, hosts, blocks);
   EXPECT_TRUE(v.refusal.empty());  // behind: later, never wrong
   EXPECT_EQ(v.warnings.size(), 1u);
-  v = judge_clocks({{0, ahead(0)}, {3, ahead(kStartLead_s - kRunControlDelivery_s + 0.001)}}, hosts,
-                   blocks);
-  EXPECT_NE(v.refusal.find("host 'b'"), std::string::npos) << v.refusal;
+  v = judge_clocks({{0, ahead(0)}, {3, ahead(5.0)}}, hosts, blocks);
+  EXPECT_TRUE(v.refusal.empty()) << v.refusal;  // ahead: the epoch it is sent is shifted
+  EXPECT_NEAR(v.hosts[1].ahead_s, 5.0, 1e-9);
+  ASSERT_EQ(v.warnings.size(), 1u);
+  EXPECT_NE(v.warnings[0].find("host 'b'"), std::string::npos) << v.warnings[0];
   v = judge_clocks({{0, ahead(0)}}, hosts, blocks);
   EXPECT_NE(v.refusal.find("no station report from host 'b'"), std::string::npos);
 }

@@ -50,18 +50,12 @@ ClockVerdict judge_clocks(const std::map<uint32_t, ClockOffsetProbe::Station>& s
       continue;
     }
     hc.ahead_s = static_cast<double>(best) * 1e-9;
-    if (hc.ahead_s >= kStartLead_s - kRunControlDelivery_s && v.refusal.empty())
-      v.refusal = fmt::format(
-          "host '{}' runs at least {:.3f} s ahead of the launcher's clock: with the epoch "
-          "announced {:.1f} s ahead it would find the run started and join late, so the run "
-          "would not be the model's; synchronise the hosts' clocks (one CLOCK_MONOTONIC: the "
-          "same kernel, or see docs/hosts.md)",
-          hosts[i], hc.ahead_s, kStartLead_s);
-    else if (std::abs(hc.ahead_s) > kClockWarn_s)
-      v.warnings.push_back(
-          fmt::format("host '{}' clock differs from the launcher's by {:+.3f} s (one-way, latency "
-                      "included): its stations pace that much {}; decisions do not change",
-                      hosts[i], hc.ahead_s, hc.ahead_s > 0 ? "early" : "late"));
+    if (std::abs(hc.ahead_s) > kClockWarn_s)
+      v.warnings.push_back(fmt::format(
+          "host '{}' clock differs from the launcher's by {:+.3f} s (one-way, latency "
+          "included): its processes are sent the epoch shifted by that, so they start with the "
+          "others and pace up to the latency early; decisions do not depend on it",
+          hosts[i], hc.ahead_s));
     v.hosts.push_back(hc);
   }
   return v;

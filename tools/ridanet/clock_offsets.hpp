@@ -1,18 +1,20 @@
-// The clock assumption of a string across hosts, checked at start. The run's epoch goes out in
+// The clocks of a string across hosts, measured at start. The run's epoch goes out in
 // sim/run_control as an instant of the launcher's CLOCK_MONOTONIC (services/kit/model_clock.hpp)
-// and every process reads it against its own clock, so hosts must share that clock to within
-// what the start absorbs:
+// together with, per host, how far that host's clock is ahead; each process reads the epoch
+// shifted by its host's figure (services/kit/run_follower.hpp, RIDANET_HOST). No decision of
+// the air depends on the wall clock (conservative synchronisation, docs/station.md); what an
+// unshifted epoch would do:
 //  - a host whose clock is behind by d starts d late and decides d late: no decision changes
-//    (conservative synchronisation: its neighbours wait for its promises, docs/station.md), the
-//    string only finishes d later;
+//    (its neighbours wait for its promises), the string only finishes d later;
 //  - a host whose clock is ahead by d sees the epoch d early; once d reaches the start lead
 //    (the epoch is announced kStartLead before it falls) minus the run control's delivery, it
 //    finds the run already running and joins as a restarted station would, at a model time
-//    past 0: then the run is no longer the virtual air's.
+//    past 0: then the run is no longer the virtual air's. The shift prevents exactly that.
 // Measured from the stations' own reports before the start: every sim/station_stats sample
 // carries its sender's CLOCK_MONOTONIC (report_time_ns); report - receipt = offset - one-way
 // latency, so the largest value over a host's reports is a lower bound of how far it is ahead
-// (one way only: ridanet has no echo to bound it from the other side).
+// (one way only: ridanet has no echo to bound it from the other side), and a shifted host sees
+// the epoch at most that latency early.
 #pragma once
 
 #include <cstdint>
@@ -27,9 +29,6 @@ namespace ridanet::cli {
 
 // The launcher announces the epoch this long before it (up_command.cpp).
 inline constexpr double kStartLead_s = 0.3;
-// Room left for sim/run_control to reach every host on a loaded 2-core machine (the
-// launcher's own stations see it within milliseconds; 100 ms is ample and still leaves 200 ms).
-inline constexpr double kRunControlDelivery_s = 0.1;
 // Above this a difference is worth saying: the string's pace shifts by it.
 inline constexpr double kClockWarn_s = 0.010;
 

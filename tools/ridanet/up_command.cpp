@@ -775,7 +775,8 @@ void run_up(UpOptions& o) {
   const double startup_s = wait_matched(o, n, watch, group, interrupted, ready_count);
   nlohmann::json hosts_json = nlohmann::json::array();
   if (pl.hosts) {
-    // The clock assumption, checked before the epoch is chosen (clock_offsets.hpp).
+    // Each host's clock, measured before the epoch is chosen (clock_offsets.hpp): said, and
+    // sent with the epoch so that each host reads it on its own clock.
     std::vector<std::string> names;
     std::vector<std::pair<int, int>> blocks;
     for (std::size_t i = 0; i < pl.hosts->hosts.size(); ++i)
@@ -790,6 +791,8 @@ void run_up(UpOptions& o) {
                             {"last_station", blocks[i].second},
                             {"clock_ahead_s", h.ahead_s},
                             {"clock_reports", h.reports}});
+      // Each host reads the epoch on its own clock: shifted by how far that clock is ahead.
+      rc.host_epoch_shift_ns.push_back(static_cast<int64_t>(std::llround(h.ahead_s * 1e9)));
       if (!o.quiet)
         fmt::print(
             stderr,

@@ -22,6 +22,10 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
       const auto& h = o.hosts->hosts[host];
       c.host = h.name;
       c.argv.insert(c.argv.end(), {"--profile", h.profile});
+      // Which host it is on: the run control's epoch shift for that host applies to it
+      // (services/kit/run_follower.hpp).
+      c.argv.insert(c.argv.begin(),
+                    {"/usr/bin/env", "RIDANET_HOST_INDEX=" + std::to_string(host)});
       c.argv.insert(c.argv.begin(), h.exec_prefix.begin(), h.exec_prefix.end());
       if (h.start == HostStart::netns)
         c.argv.insert(c.argv.begin(), {o.ip_path, "netns", "exec", h.netns});
