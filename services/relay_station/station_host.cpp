@@ -528,7 +528,7 @@ StationHost::StationHost(const relay::Scenario& scenario, std::vector<relay::Sta
                          HostOptions options)
     : impl_(std::make_unique<Impl>()) {
   impl_->scenario = scenario;
-  impl_->opt = options;
+  impl_->opt = std::move(options);
   impl_->setup(std::move(hosted));
 }
 
