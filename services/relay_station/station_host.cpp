@@ -128,6 +128,9 @@ struct StationHost::Impl {
       s.air_frames_sent = c.frames_sent;
       s.promise_violations = c.promise_violations;
       s.promise_voids = static_cast<uint32_t>(c.voids.size());
+      s.frames_in_void = c.frames_in_void;
+      s.frames_deaf = c.frames_deaf;
+      s.acks_assumed = c.acks_assumed;
       if (!c.voids.empty()) {
         s.void_from_ns = static_cast<uint64_t>(std::max<TimeNs>(0, c.voids.back().from_ns));
         s.void_to_ns = static_cast<uint64_t>(std::max<TimeNs>(0, c.voids.back().to_ns));

@@ -189,6 +189,17 @@ TEST(Faults, RelayFrozenPastItsLeaseIsRoutedAroundAndLosesNothing) {
   std::printf("frozen %.2f s: rerouted after %.2f s, back on station 2 %.2f s after SIGCONT\n",
               std::chrono::duration<double>(thawed - frozen).count(), reroute_s, back_s);
   expect_nothing_lost_or_doubled(dir, up, 100);
+  // Thawed, it did not hear what its neighbours decided while they counted it gone (a void
+  // cuts the link both ways, docs/station.md), and the summary says so.
+  const auto f = nlohmann::json::parse(slurp_file((dir / "summary.json").string())).at("fidelity");
+  EXPECT_GT(f.at("frames_deaf").get<uint64_t>(), 0u) << f.dump(2);
+  std::printf(
+      "fidelity: %llu voids, %llu frames not heard in a void, %llu deaf, %llu ACKs "
+      "assumed\n",
+      static_cast<unsigned long long>(f.at("promise_voids").get<uint64_t>()),
+      static_cast<unsigned long long>(f.at("frames_in_void").get<uint64_t>()),
+      static_cast<unsigned long long>(f.at("frames_deaf").get<uint64_t>()),
+      static_cast<unsigned long long>(f.at("acks_assumed").get<uint64_t>()));
 }
 
 TEST(Faults, KillRestartStormOfRandomRelaysLosesNothing) {

@@ -81,6 +81,9 @@ Fidelity fidelity(const std::vector<StationView>& stations) {
     f.promises_sent += v.stats.promises_sent;
     f.promise_violations += v.stats.promise_violations;
     f.promise_voids += v.stats.promise_voids;
+    f.frames_in_void += v.stats.frames_in_void;
+    f.frames_deaf += v.stats.frames_deaf;
+    f.acks_assumed += v.stats.acks_assumed;
   }
   return f;
 }
@@ -221,7 +224,10 @@ nlohmann::json summary_json(const std::vector<StreamStats>& streams,
                                                      static_cast<double>(f.air_frames_sent)
                                                : 0.0},
       {"promise_violations", f.promise_violations},
-      {"promise_voids", f.promise_voids}};
+      {"promise_voids", f.promise_voids},
+      {"frames_in_void", f.frames_in_void},
+      {"frames_deaf", f.frames_deaf},
+      {"acks_assumed", f.acks_assumed}};
   nlohmann::json voids = nlohmann::json::array();
   for (const auto& v : stations)
     if (v.stats.promise_voids > 0)

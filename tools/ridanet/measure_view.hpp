@@ -64,6 +64,10 @@ struct Fidelity {
   uint64_t promises_sent = 0;
   uint64_t promise_violations = 0;
   uint64_t promise_voids = 0;
+  // What the voids changed: frames not heard on either side of one, ACKs assumed.
+  uint64_t frames_in_void = 0;
+  uint64_t frames_deaf = 0;
+  uint64_t acks_assumed = 0;
   [[nodiscard]] double late_share() const {
     return frames_heard == 0
                ? 0.0
