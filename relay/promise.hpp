@@ -36,10 +36,6 @@ struct PromiseInputs {
   TimeNs submit_downlink_ns = 0;
 };
 
-// A station's promise as a function of its inputs (docs/station.md, "Derived promises"): the
-// part its own state fixes (pending events, submissions, the join cap, a death to come) and
-// what it adds to its inputs' promises. A neighbour that knows the shape and fresher promises
-// of the same inputs derives a later promise than the one published, without asking.
 // The ACK a station's data frame awaits, and what it would do once that ACK is decoded
 // (docs/station.md, "The ACK a neighbour can vouch for"). Whether an ACK is decoded is known
 // to its addressee alone in general (its SINR, its receiver lock, its draw); but an ACK that
@@ -63,9 +59,14 @@ struct AckExpectation {
 // An ACK received at this SINR (linear; 19.03 dB) with nothing overlapping it has no bit
 // error for sure: every term of the O-QPSK BER sum (relay/oqpsk_ber.cpp) underflows to zero
 // in IEEE double (exp(-10 * 80) < 4.9e-324), so the receiver draws nothing
-// (relay/receiver_channel.cpp skips a zero-BER piece). tests/relay/test_promise.cpp checks it.
+// (relay/receiver_channel.cpp skips a zero-BER piece); tests/relay/test_receiver_channel.cpp
+// checks it.
 inline constexpr double kCertainAckSinr = 80.0;
 
+// A station's promise as a function of its inputs (docs/station.md, "Derived promises"): the
+// part its own state fixes (pending events, submissions, the join cap, a death to come) and
+// what it adds to its inputs' promises. A neighbour that knows the shape and fresher promises
+// of the same inputs derives a later promise than the one published, without asking.
 struct PromiseShape {
   Promise own{INT64_MAX, INT64_MAX,
               INT64_MAX};  // what no input moves: ACKs in any, data in up/down

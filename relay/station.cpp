@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "relay/energy.hpp"
 #include "relay/xbee_api.hpp"
@@ -262,9 +263,13 @@ void Station::on_frame_heard(const AirFrame& frame) {
   schedule_heard(frame.end_ns(), Ev::rx_end, id, frame.station);
 }
 
-Station::Heard* Station::heard(std::uint64_t id) {
+const Station::Heard* Station::heard(std::uint64_t id) const {
   if (id < heard_front_id_ || id - heard_front_id_ >= heard_.size()) return nullptr;
   return &heard_[static_cast<std::size_t>(id - heard_front_id_)];
+}
+
+Station::Heard* Station::heard(std::uint64_t id) {
+  return const_cast<Heard*>(std::as_const(*this).heard(id));
 }
 
 void Station::set_uplink_feed(UplinkFeed feed, TimeNs now_ns) {
@@ -1343,7 +1348,7 @@ Station::FrameBounds Station::earliest_frames_after(const Event& e) const {
     case Ev::rx_start:
       return {};  // its rx_end is pending too and says more
     case Ev::rx_end: {
-      const Heard* h = const_cast<Station*>(this)->heard(e.ref);
+      const Heard* h = heard(e.ref);
       if (!h || !h->candidate) return {};
       if (h->frame.psdu.size() <= mac::kAckMpduOctets)
         return {kNever, in_flight_ ? e.at_ns + kSubmitLookahead_ns : kNever};
@@ -1416,7 +1421,7 @@ bool Station::part_of_ack_wait(const Event& e, const AckExpectation& a) const {
   if (stale(e)) return false;
   if (e.kind == Ev::tx_end || e.kind == Ev::ack_timeout) return true;  // the frame's MAC token
   if (e.kind != Ev::rx_end) return false;
-  const Heard* h = const_cast<Station*>(this)->heard(e.ref);
+  const Heard* h = heard(e.ref);
   return h && h->frame.station == a.from && h->frame.start_ns == a.start_ns &&
          h->frame.psdu.size() == mac::kAckMpduOctets;
 }

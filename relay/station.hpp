@@ -341,6 +341,7 @@ class Station {
   void send_ack(std::uint8_t sequence, TimeNs at_ns, StationSink& sink);
   bool own_tx_overlaps(TimeNs start_ns, TimeNs end_ns) const;
   Heard* heard(std::uint64_t id);
+  [[nodiscard]] const Heard* heard(std::uint64_t id) const;
   void prune(TimeNs horizon_ns);
   bool seen_payload(Direction d, std::span<const std::uint8_t> payload);
   // DigiMesh network layer (config_.firmware == digimesh).

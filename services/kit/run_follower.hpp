@@ -10,7 +10,6 @@
 #include <functional>
 #include <mutex>
 #include <optional>
-#include <string>
 
 #include "ridanet/types.hpp"
 #include "services/bus/participant.hpp"

@@ -237,6 +237,11 @@ struct StationHost::Impl {
   void write_keepalives(int64_t mono) {
     for (auto& h : stations) h->air->keepalive_if_due(mono);
   }
+  // The sooner of `wake` and the next keep-alive any station owes.
+  [[nodiscard]] int64_t keepalive_wake(int64_t wake) const {
+    for (const auto& h : stations) wake = std::min(wake, h->air->next_keepalive_mono_ns());
+    return wake;
+  }
 
   // Loop thread: liveliness changes go to the engine, or wait for it.
   void collect_liveliness() {
@@ -349,9 +354,7 @@ struct StationHost::Impl {
         late = c->epoch_ns() < looking_since;
         return c;
       }
-      int64_t wake = next_stats;
-      for (auto& h : stations) wake = std::min(wake, h->air->next_keepalive_mono_ns());
-      bell.wait_until(steady_at(wake));
+      bell.wait_until(steady_at(keepalive_wake(next_stats)));
     }
   }
 
@@ -434,9 +437,7 @@ struct StationHost::Impl {
     // a silent lease there would make its neighbours, already running, go ahead without it.
     while (!stop && monotonic_ns() < clock.epoch_ns()) {
       write_keepalives(monotonic_ns());
-      int64_t wake = clock.epoch_ns();
-      for (auto& h : stations) wake = std::min(wake, h->air->next_keepalive_mono_ns());
-      bell.wait_until(steady_at(wake));
+      bell.wait_until(steady_at(keepalive_wake(clock.epoch_ns())));
     }
     if (stop) return 0;
     // Every station of a run starts at model time 0. A restarted one joins two join horizons

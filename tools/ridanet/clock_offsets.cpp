@@ -49,6 +49,7 @@ ClockVerdict judge_clocks(const std::map<uint32_t, ClockOffsetProbe::Station>& s
       v.hosts.push_back(hc);
       continue;
     }
+    hc.ahead_ns = best;
     hc.ahead_s = static_cast<double>(best) * 1e-9;
     if (std::abs(hc.ahead_s) > kClockWarn_s)
       v.warnings.push_back(fmt::format(

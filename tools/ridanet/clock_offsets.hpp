@@ -50,6 +50,7 @@ class ClockOffsetProbe {
 struct HostClock {
   std::string host;
   double ahead_s = 0.0;  // lower bound of how far its clock is ahead of the launcher's
+  int64_t ahead_ns = 0;  // the same, as measured (the epoch's shift for it)
   int reports = 0;
 };
 

@@ -792,7 +792,7 @@ void run_up(UpOptions& o) {
                             {"clock_ahead_s", h.ahead_s},
                             {"clock_reports", h.reports}});
       // Each host reads the epoch on its own clock: shifted by how far that clock is ahead.
-      rc.host_epoch_shift_ns.push_back(static_cast<int64_t>(std::llround(h.ahead_s * 1e9)));
+      rc.host_epoch_shift_ns.push_back(h.ahead_ns);
       if (!o.quiet)
         fmt::print(
             stderr,
