@@ -7,6 +7,8 @@
 #   deploy/bench/exact_air.sh goodput       saturated 1, 3, 6 hops at pace max (cyclonedds)
 #   deploy/bench/exact_air.sh scale         100 stations, 60 model s at pace max, shared
 #                                           participants (cyclonedds)
+#   deploy/bench/exact_air.sh scale-real    100 stations, one participant each, 20 model s at
+#                                           pace real in steps of 0, 100 and 500 ms (cyclonedds)
 source "$(dirname "$0")/lib.sh"
 bench_enter_netns "$0" "$@"
 bench_machine
@@ -58,4 +60,9 @@ case "${1:-main}" in
   scale)
     run_pair "exact-100-max" cyclonedds max --stations 100 --spacing-m 30 --source synthetic \
       --duration 60 --participant process ;;
+  scale-real)
+    for step in ${PACE_STEPS_MS:-0 100 500}; do
+      run_pair "exact-100-real-step${step}" cyclonedds real --pace-step-ms "${step}" \
+        --stations 100 --spacing-m 30 --source synthetic --duration 20 --participant station
+    done ;;
 esac

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   bool fixed_routes = false;
   std::string pace = "real";
   double async_hold_ms = opt.async_hold_s * 1e3;
+  double pace_step_ms = opt.pace_step_s * 1e3;
   app.add_option("--scenario", scenario_path, "Scenario TOML (as `ridanet up` writes it)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -104,6 +105,11 @@ int main(int argc, char** argv) {
                  "neighbours' promises allow (synthetic or no source only)")
       ->check(CLI::IsMember({"real", "max"}))
       ->capture_default_str();
+  app.add_option("--pace-step-ms", pace_step_ms,
+                 "Pace real: decide in steps of this much wall time (0: continuously; bridges "
+                 "always continuously)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   app.add_option("--async-hold-ms", async_hold_ms,
                  "Bridges (capsule source): model-time grid on which DDS input enters the radio")
       ->check(CLI::PositiveNumber)
@@ -133,6 +139,7 @@ int main(int argc, char** argv) {
     opt.shared_participant = participant == "process";
     opt.pace = pace == "max" ? station::Pace::max : station::Pace::real;
     opt.async_hold_s = async_hold_ms * 1e-3;
+    opt.pace_step_s = pace_step_ms * 1e-3;
     if (opt.pace == station::Pace::max && source == "capsule") {
       std::fprintf(stderr,
                    "ridanet-relay: --pace max with --source capsule: the capsule, motor and "

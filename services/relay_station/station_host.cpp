@@ -15,6 +15,7 @@
 #include "services/kit/model_clock.hpp"
 #include "services/kit/run_follower.hpp"
 #include "services/relay_station/doorbell.hpp"
+#include "services/relay_station/pace_step.hpp"
 #include "services/relay_station/payload_description.hpp"
 #include "services/relay_station/role_app.hpp"
 #include "services/relay_station/station_air.hpp"
@@ -146,6 +147,7 @@ struct StationHost::Impl {
   std::unique_ptr<kit::RunFollower> follower;  // on the first station's participant
   std::atomic<bool> stop{false};
   WakeLag lag;
+  PaceStep step{0};  // set once the run's time scale is known
   int exit_code = 0;
 
   static constexpr int64_t kRefusalLinger_ns = 1'000'000'000;
@@ -360,7 +362,18 @@ struct StationHost::Impl {
 
   // One station's turn: hand in what it heard, decide what the promises allow, publish its
   // frames and the promise it owes.
-  void turn(Hosted& h, TimeNs pace, int64_t mono) {
+  // The pace of one hosted station at wall-clock model time `now`: stepped, except where DDS
+  // input enters the radio (a bridge stamps it when it polls, so a step would stamp it early).
+  [[nodiscard]] TimeNs pace_of(const Hosted& h, TimeNs now) const {
+    if (opt.pace == Pace::max) return relay::kNever;
+    return steps_for(h).pace_at(now);
+  }
+  [[nodiscard]] PaceStep steps_for(const Hosted& h) const {
+    return h.app && h.app->submits() == Submits::asynchronous ? PaceStep(0) : step;
+  }
+
+  void turn(Hosted& h, TimeNs now, int64_t mono) {
+    const TimeNs pace = pace_of(h, now);
     auto& s = *h.sync;
     for (auto& heard : h.air->take_heard()) {
       if (heard.frame) s.on_frame(*heard.frame);
@@ -400,9 +413,10 @@ struct StationHost::Impl {
       if (m) h.air->promise(*m);
     }
     if (m) h.last = *m;
-    // How far an overdue decision fell behind the wall clock (pace real).
+    // How far an overdue decision fell behind the wall clock (pace real), the step's wait
+    // included.
     if (opt.pace == Pace::real && s.own_need_ns() != relay::kNever && s.own_need_ns() <= pace)
-      h.max_lag_ns = std::max(h.max_lag_ns, pace - s.own_need_ns());
+      h.max_lag_ns = std::max(h.max_lag_ns, now - s.own_need_ns());
     watchdog(h, mono);
   }
 
@@ -432,6 +446,7 @@ struct StationHost::Impl {
     const auto start = wait_for_start(late);
     if (!start) return exit_code;
     const ModelClock clock = *start;
+    step = PaceStep(static_cast<int64_t>(opt.pace_step_s * clock.scale() * 1e9));
     // Wait for the epoch itself without spinning (the doorbell may ring meanwhile), alive: on a
     // host whose clock is behind the launcher's the epoch lies up to that offset ahead, and
     // a silent lease there would make its neighbours, already running, go ahead without it.
@@ -483,11 +498,13 @@ struct StationHost::Impl {
     // 2. Run.
     for (;;) {
       const int64_t mono = monotonic_ns();
-      const TimeNs pace = opt.pace == Pace::max ? relay::kNever : clock.model_at(mono);
       collect_liveliness();
       if (stop || follower->stopping()) break;
       if (firmware_refused()) return exit_code;
-      for (auto& h : stations) turn(*h, pace, monotonic_ns());
+      for (auto& h : stations) {
+        const int64_t at = monotonic_ns();
+        turn(*h, clock.model_at(at), at);
+      }
       bool all_finished = true;
       for (auto& h : stations) all_finished = all_finished && h->sync->finished();
       if (mono >= next_stats || (all_finished && !all_finished_reported)) {
@@ -509,7 +526,9 @@ struct StationHost::Impl {
           TimeNs t = h->sync->engine().next_event_ns();
           if (h->submitter) t = std::min(t, h->submitter->earliest_submit_ns());
           if (end != relay::kNever) t = std::min(t, end);
-          if (t != relay::kNever && t > pace) wake = std::min(wake, clock.monotonic_for(t));
+          if (t != relay::kNever) t = steps_for(*h).decidable_from(t);
+          if (t != relay::kNever && t > pace_of(*h, clock.model_at(mono)))
+            wake = std::min(wake, clock.monotonic_for(t));
         }
       }
       const bool rung = bell.wait_until(steady_at(wake));

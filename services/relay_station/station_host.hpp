@@ -51,6 +51,12 @@ struct HostOptions {
   bool shared_participant = false;
   uint32_t run_id = 1;
   Pace pace = Pace::real;
+  // Pace real: decisions advance in steps of this much wall time (pace_step.hpp), up to one
+  // step behind the wall clock; 0: continuously. Stations with a bridge (an asynchronous app)
+  // keep the continuous pace, so DDS input is not stamped a step before it came. Measured at
+  // 100 stations, one participant each, Cyclone: 190 % of a core continuously, 85 % in steps of
+  // 100 ms, the same result (BENCHMARKS.md 5g).
+  double pace_step_s = 0.1;
   // Bridges (asynchronous apps): DDS input enters the radio on this grid of model time, and
   // the station promises no submission before the next grid point. Longer: fewer promises,
   // more latency (at most this much per sample).

@@ -54,6 +54,15 @@ set_target_properties(services_test_neighbour_liveliness PROPERTIES RUNTIME_OUTP
                                                                     ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(services_test_neighbour_liveliness PROPERTIES LABELS "services")
 
+# Pace real in steps: header-only, DDS-free.
+add_executable(services_test_pace_step test_pace_step.cpp)
+target_include_directories(services_test_pace_step PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(services_test_pace_step PRIVATE GTest::gtest GTest::gtest_main
+                      ridanet_warnings)
+set_target_properties(services_test_pace_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                         ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(services_test_pace_step PROPERTIES LABELS "services")
+
 # The radio's control packets and the relay's words for a dropped payload: DDS-free, but
 # compiled into the relay host.
 foreach(stem control_packets payload_description)

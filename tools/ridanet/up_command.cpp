@@ -90,6 +90,7 @@ struct UpOptions {
   uint64_t saturate_packets = 0;
   bool host_waits_tx_status = false;
   std::string pace = "real";
+  double pace_step_ms = 100.0;
   // Capsule source: the sensor, and the navigator's stop plan.
   std::string imu = "memsense";
   double alignment_s = 30.0;
@@ -525,6 +526,7 @@ LaunchOptions launch_options(const UpOptions& o, const Plan& pl, uint32_t run_id
   lo.host_waits_tx_status = o.host_waits_tx_status;
   lo.time_scale = o.time_scale;
   lo.pace = o.pace;
+  lo.pace_step_ms = o.pace_step_ms;
   lo.imu = o.imu;
   lo.sample_rate_hz = pl.scenario.sample_rate_hz;
   lo.encoding = std::string(relay::sample_encoding_name(pl.scenario.packing.encoding));
@@ -970,11 +972,12 @@ void run_up(UpOptions& o) {
               {"processes", group.children().size()},
               {"time_scale", o.time_scale},
               {"pace", o.pace},
+              {"pace_step_s", o.pace == "real" ? o.pace_step_ms * 1e-3 : 0.0},
               {"finished", finished},
               {"stopped_all_delivered", all_delivered},
               // How far behind the wall clock the string fell: the worst overdue decision of
-              // any station (pace real), and how long after the wall clock's end the last
-              // station finished (model s).
+              // any station (pace real; a step's wait included), and how long after the wall
+              // clock's end the last station finished (model s).
               {"max_lag_s", watch.max_lag_s()},
               {"end_lag_s", o.pace == "real" ? std::max(0.0, run_lag_s) : 0.0},
               {"wall_s", run_wall_s},
@@ -1152,6 +1155,12 @@ void add_up_command(CLI::App& app) {
                   "fast as the stations' promises allow (--source synthetic or none). Both give "
                   "the virtual air's result")
       ->check(CLI::IsMember({"real", "max"}))
+      ->capture_default_str();
+  cmd->add_option("--pace-step-ms", o.pace_step_ms,
+                  "Pace real: the relays decide in steps of this much wall time, up to one step "
+                  "behind the wall clock, for far fewer promise messages (0: continuously; "
+                  "docs/station.md, \"Pace real in steps\")")
+      ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   cmd->add_flag("--force", o.force, "Run even if the link budget says the chain cannot connect");
   cmd->add_flag("--quiet", o.quiet, "No live view");

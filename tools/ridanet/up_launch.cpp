@@ -24,8 +24,7 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
       c.argv.insert(c.argv.end(), {"--profile", h.profile});
       // Which host it is on: the run control's epoch shift for that host applies to it
       // (services/kit/run_follower.hpp).
-      c.argv.insert(c.argv.begin(),
-                    {"/usr/bin/env", "RIDANET_HOST_INDEX=" + std::to_string(host)});
+      c.argv.insert(c.argv.begin(), {"/usr/bin/env", "RIDANET_HOST_INDEX=" + std::to_string(host)});
       c.argv.insert(c.argv.begin(), h.exec_prefix.begin(), h.exec_prefix.end());
       if (h.start == HostStart::netns)
         c.argv.insert(c.argv.begin(), {o.ip_path, "netns", "exec", h.netns});
@@ -68,6 +67,7 @@ std::vector<ChildSpec> launch_plan(const LaunchOptions& o, const relay::Scenario
                                    "--time-scale",     fmt::format("{}", o.time_scale),
                                    "--participant",    o.participant,
                                    "--pace",           o.pace,
+                                   "--pace-step-ms",   fmt::format("{}", o.pace_step_ms),
                                    "--firmware",       o.firmware,
                                    "--api-mode",       std::to_string(o.api_mode)});
       if (o.fixed_routes) c.argv.emplace_back("--fixed-routes");
