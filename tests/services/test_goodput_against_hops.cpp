@@ -6,6 +6,7 @@
 // real, on cyclonedds, fastdds and a mixed string; with the 802.15.4 firmware (MCU relays) and
 // the DigiMesh one (module routing, network ACKs); and `ridanet throughput --dds` against
 // `ridanet throughput` in the virtual air.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -41,16 +42,22 @@ nlohmann::json virtual_run(const Case& c, const fs::path& dir) {
   return nlohmann::json::parse(slurp_file(summary));
 }
 
+// `step_ms` (pace real): the relays' --pace-step-ms, or their default when negative.
 nlohmann::json dds_run(const Case& c, const std::string& dds, const std::string& pace,
-                       const fs::path& dir) {
+                       const fs::path& dir, double step_ms = -1.0) {
   std::vector<std::string> argv = {kRidanet, "up"};
   for (const auto& a : c.args) argv.push_back(a);
-  const auto summary = (dir / ("dds-" + pace + ".json")).string();
+  const std::string label = pace + (step_ms >= 0.0 ? fmt::format("-step{}", step_ms) : "");
+  const auto summary = (dir / ("dds-" + label + ".json")).string();
   for (const std::string& a :
        {std::string("--dds"), dds, std::string("--pace"), pace, std::string("--summary"), summary,
-        std::string("--run-dir"), (dir / ("run-" + pace)).string(), std::string("--quiet")})
+        std::string("--run-dir"), (dir / ("run-" + label)).string(), std::string("--quiet")})
     argv.push_back(a);
-  const auto log = (dir / ("up-" + pace + ".log")).string();
+  if (step_ms >= 0.0) {
+    argv.emplace_back("--pace-step-ms");
+    argv.push_back(fmt::format("{}", step_ms));
+  }
+  const auto log = (dir / ("up-" + label + ".log")).string();
   ChildProcess up(argv, log);
   EXPECT_TRUE(up.wait_exit(240s)) << slurp_file(log);
   EXPECT_TRUE(WIFEXITED(up.exit_status()) && WEXITSTATUS(up.exit_status()) == 0) << slurp_file(log);
@@ -115,6 +122,10 @@ TEST_P(DdsEqualsVirtualAir, MarginalSaturatedStringAtPaceMaxAndReal) {
   ASSERT_GT(total(v, "drops_queue_full"), 10u);
   expect_same_run(v, dds_run(c, GetParam(), "max", dir), GetParam() + " pace max");
   expect_same_run(v, dds_run(c, GetParam(), "real", dir), GetParam() + " pace real");
+  // The default paces in 100 ms steps (docs/station.md, "Pace real in steps"); the continuous
+  // pace must give the same run.
+  expect_same_run(v, dds_run(c, GetParam(), "real", dir, 0.0),
+                  GetParam() + " pace real, continuous");
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, DdsEqualsVirtualAir,
