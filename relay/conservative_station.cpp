@@ -783,7 +783,7 @@ int ConservativeStation::root_of(Cause c) {
 // nothing heard (end of its own frame, a serial line, a MAC kick) still draws from the
 // station's RNG or changes state that a reception then sees, so running it ahead of a frame
 // not handed in yet would change the order of things against the instant air.
-void ConservativeStation::step(TimeNs pace_ns, StationSink& out) {
+void ConservativeStation::step(TimeNs pace_ns, TimeNs ask_ns, StationSink& out) {
   started_ = true;
   if (finished_) return;
   CheckingSink sink(*this, out);
@@ -858,10 +858,13 @@ void ConservativeStation::step(TimeNs pace_ns, StationSink& out) {
   const TimeNs next =
       std::min({engine_.next_decision_ns(), due, death_at, unhandled_reaction_end()});
   const TimeNs settled = settled_ns();
-  if (next != kNever && next <= end_ns_ && next > settled && next <= pace_ns) own_need_ns_ = next;
+  const TimeNs ask = std::min(pace_ns, ask_ns);
+  const bool waits = next != kNever && next <= end_ns_ && next > settled;
+  overdue_ns_ = waits && next <= pace_ns ? next : kNever;
+  if (waits && next <= ask) own_need_ns_ = next;
   finishing_ = false;
   if (own_need_ns_ == kNever && end_ns_ != kNever && settled < end_ns_ && next > end_ns_ &&
-      end_ns_ <= pace_ns) {
+      end_ns_ <= ask) {
     own_need_ns_ = end_ns_;
     finishing_ = true;
   }

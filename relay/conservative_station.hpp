@@ -130,7 +130,10 @@ class ConservativeStation {
 
   // Decides everything the neighbours' promises allow, up to `pace_ns` (pace real: the wall
   // clock in model time; pace max: kNever). Frames go to `sink` (through a promise check).
-  void step(TimeNs pace_ns, StationSink& sink);
+  // It announces a need only for a decision at or before `ask_ns` (default: the pace): the
+  // host may hold back asking until its neighbours' news of the same step had time to come.
+  void step(TimeNs pace_ns, StationSink& sink) { step(pace_ns, pace_ns, sink); }
+  void step(TimeNs pace_ns, TimeNs ask_ns, StationSink& sink);
   // The message owed after step(): a changed promise a neighbour waits on, or a changed need;
   // with `force`, the current one regardless (first message, keep-alive). Frames sent since
   // the last message carry it too, so the caller may attach it to the last of them.
@@ -150,6 +153,9 @@ class ConservativeStation {
   [[nodiscard]] bool finished() const { return finished_; }
   // The air decision it waits on (kNever: none), and the neighbour holding it back most.
   [[nodiscard]] TimeNs own_need_ns() const { return own_need_ns_; }
+  // The earliest decision the pace has reached that the promises do not allow yet, asked for
+  // or not (kNever: none): how far behind the wall clock the station is.
+  [[nodiscard]] TimeNs overdue_ns() const { return overdue_ns_; }
   [[nodiscard]] std::optional<int> holding_back() const;
   [[nodiscard]] const ConservativeCounters& counters() const { return c_; }
   [[nodiscard]] TimeNs end_ns() const { return end_ns_; }
@@ -292,6 +298,7 @@ class ConservativeStation {
   std::vector<NeighbourView*> by_index_;  // into neighbours_ (never resized, so they stay)
   std::optional<PromiseMessage> published_;
   TimeNs own_need_ns_ = kNever;
+  TimeNs overdue_ns_ = kNever;
   TimeNs decided_ns_;
   bool finished_ = false;
   bool started_ = false;

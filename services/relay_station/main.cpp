@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   std::string pace = "real";
   double async_hold_ms = opt.async_hold_s * 1e3;
   double pace_step_ms = opt.pace_step_s * 1e3;
+  double step_ask_delay_ms = opt.step_ask_delay_s * 1e3;
   app.add_option("--scenario", scenario_path, "Scenario TOML (as `ridanet up` writes it)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -110,6 +111,11 @@ int main(int argc, char** argv) {
                  "always continuously)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
+  app.add_option("--step-ask-delay-ms", step_ask_delay_ms,
+                 "Pace real in steps: ask neighbours for a decision of a new step only this long "
+                 "after it began")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   app.add_option("--async-hold-ms", async_hold_ms,
                  "Bridges (capsule source): model-time grid on which DDS input enters the radio")
       ->check(CLI::PositiveNumber)
@@ -140,6 +146,7 @@ int main(int argc, char** argv) {
     opt.pace = pace == "max" ? station::Pace::max : station::Pace::real;
     opt.async_hold_s = async_hold_ms * 1e-3;
     opt.pace_step_s = pace_step_ms * 1e-3;
+    opt.step_ask_delay_s = step_ask_delay_ms * 1e-3;
     if (opt.pace == station::Pace::max && source == "capsule") {
       std::fprintf(stderr,
                    "ridanet-relay: --pace max with --source capsule: the capsule, motor and "

@@ -147,7 +147,8 @@ struct StationHost::Impl {
   std::unique_ptr<kit::RunFollower> follower;  // on the first station's participant
   std::atomic<bool> stop{false};
   WakeLag lag;
-  PaceStep step{0};  // set once the run's time scale is known
+  PaceStep step{0};         // set once the run's time scale is known
+  TimeNs ask_delay_ns = 0;  // model time, likewise
   int exit_code = 0;
 
   static constexpr int64_t kRefusalLinger_ns = 1'000'000'000;
@@ -368,6 +369,15 @@ struct StationHost::Impl {
     if (opt.pace == Pace::max) return relay::kNever;
     return steps_for(h).pace_at(now);
   }
+  // Up to where it may ask its neighbours for what it waits on: in steps, a decision of the
+  // step the wall clock has just entered only once the step is ask_delay old, so the news the
+  // neighbours send anyway as they sweep the same step is not asked for (the main job's string:
+  // 291 promise-only messages in 20 s asking at once, 24 after 5 ms; BENCHMARKS.md 5g).
+  [[nodiscard]] TimeNs ask_of(const Hosted& h, TimeNs now) const {
+    const PaceStep s = steps_for(h);
+    if (opt.pace == Pace::max || s.step_ns() == 0) return pace_of(h, now);
+    return s.pace_at(now - ask_delay_ns);
+  }
   [[nodiscard]] PaceStep steps_for(const Hosted& h) const {
     return h.app && h.app->submits() == Submits::asynchronous ? PaceStep(0) : step;
   }
@@ -381,7 +391,7 @@ struct StationHost::Impl {
     }
     for (auto [idx, up] : h.liveliness) s.set_present(idx, up, std::min(pace, s.end_ns()));
     h.liveliness.clear();
-    s.step(pace, h);
+    s.step(pace, ask_of(h, now), h);
     // A non-submitting app (the synthetic surface's ledger) follows what is decided; the
     // source sends nothing at the end instant itself (as the virtual air's).
     if (h.app && h.app->submits() == Submits::none)
@@ -415,8 +425,8 @@ struct StationHost::Impl {
     if (m) h.last = *m;
     // How far an overdue decision fell behind the wall clock (pace real), the step's wait
     // included.
-    if (opt.pace == Pace::real && s.own_need_ns() != relay::kNever && s.own_need_ns() <= pace)
-      h.max_lag_ns = std::max(h.max_lag_ns, now - s.own_need_ns());
+    if (opt.pace == Pace::real && s.overdue_ns() != relay::kNever)
+      h.max_lag_ns = std::max(h.max_lag_ns, now - s.overdue_ns());
     watchdog(h, mono);
   }
 
@@ -447,6 +457,7 @@ struct StationHost::Impl {
     if (!start) return exit_code;
     const ModelClock clock = *start;
     step = PaceStep(static_cast<int64_t>(opt.pace_step_s * clock.scale() * 1e9));
+    ask_delay_ns = static_cast<TimeNs>(opt.step_ask_delay_s * clock.scale() * 1e9);
     // Wait for the epoch itself without spinning (the doorbell may ring meanwhile), alive: on a
     // host whose clock is behind the launcher's the epoch lies up to that offset ahead, and
     // a silent lease there would make its neighbours, already running, go ahead without it.
@@ -527,8 +538,14 @@ struct StationHost::Impl {
           if (h->submitter) t = std::min(t, h->submitter->earliest_submit_ns());
           if (end != relay::kNever) t = std::min(t, end);
           if (t != relay::kNever) t = steps_for(*h).decidable_from(t);
-          if (t != relay::kNever && t > pace_of(*h, clock.model_at(mono)))
+          const TimeNs now_model = clock.model_at(mono);
+          if (t != relay::kNever && t > pace_of(*h, now_model))
             wake = std::min(wake, clock.monotonic_for(t));
+          // A need held back at this step's start is announced once the delay is over.
+          if (ask_delay_ns > 0 && steps_for(*h).step_ns() > 0) {
+            const TimeNs ask_at = pace_of(*h, now_model) + ask_delay_ns;
+            if (ask_at > now_model) wake = std::min(wake, clock.monotonic_for(ask_at));
+          }
         }
       }
       const bool rung = bell.wait_until(steady_at(wake));

@@ -57,6 +57,9 @@ struct HostOptions {
   // 100 stations, one participant each, Cyclone: 190 % of a core continuously, 85 % in steps of
   // 100 ms, the same result (BENCHMARKS.md 5g).
   double pace_step_s = 0.1;
+  // In steps: a station asks its neighbours for a decision of the step just begun only this
+  // much wall time after the step began (their own sweep's news usually comes first).
+  double step_ask_delay_s = 0.005;
   // Bridges (asynchronous apps): DDS input enters the radio on this grid of model time, and
   // the station promises no submission before the next grid point. Longer: fewer promises,
   // more latency (at most this much per sample).
