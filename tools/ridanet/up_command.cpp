@@ -207,7 +207,7 @@ std::string find_ip() {
   std::size_t from = 0;
   while (from <= dirs.size()) {
     const auto to = std::min(dirs.find(':', from), dirs.size());
-    const auto cand = dirs.substr(from, to - from) + "/ip";
+    auto cand = dirs.substr(from, to - from) + "/ip";
     if (to > from && access(cand.c_str(), X_OK) == 0) return cand;
     from = to + 1;
   }
