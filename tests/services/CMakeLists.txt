@@ -44,24 +44,20 @@ set_target_properties(services_test_timed_packets PROPERTIES RUNTIME_OUTPUT_DIRE
                                                              ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(services_test_timed_packets PROPERTIES LABELS "services")
 
-# A neighbour's liveliness against its samples: DDS-free.
-add_executable(services_test_neighbour_liveliness test_neighbour_liveliness.cpp
-               ${CMAKE_SOURCE_DIR}/services/relay_station/neighbour_liveliness.cpp)
-target_include_directories(services_test_neighbour_liveliness PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(services_test_neighbour_liveliness PRIVATE GTest::gtest GTest::gtest_main
-                      ridanet_warnings)
-set_target_properties(services_test_neighbour_liveliness PROPERTIES RUNTIME_OUTPUT_DIRECTORY
-                                                                    ${CMAKE_BINARY_DIR}/tests)
-gtest_discover_tests(services_test_neighbour_liveliness PROPERTIES LABELS "services")
-
-# Pace real in steps: header-only, DDS-free.
-add_executable(services_test_pace_step test_pace_step.cpp)
-target_include_directories(services_test_pace_step PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(services_test_pace_step PRIVATE GTest::gtest GTest::gtest_main
-                      ridanet_warnings)
-set_target_properties(services_test_pace_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+# DDS-free pieces of the relay host, built from their own sources (or header-only): a
+# neighbour's liveliness against its samples, pace real in steps.
+function(ridanet_services_unit_test stem)
+  add_executable(services_test_${stem} test_${stem}.cpp ${ARGN})
+  target_include_directories(services_test_${stem} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(services_test_${stem} PRIVATE GTest::gtest GTest::gtest_main
+                        ridanet_warnings)
+  set_target_properties(services_test_${stem} PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                          ${CMAKE_BINARY_DIR}/tests)
-gtest_discover_tests(services_test_pace_step PROPERTIES LABELS "services")
+  gtest_discover_tests(services_test_${stem} PROPERTIES LABELS "services")
+endfunction()
+ridanet_services_unit_test(neighbour_liveliness
+                           ${CMAKE_SOURCE_DIR}/services/relay_station/neighbour_liveliness.cpp)
+ridanet_services_unit_test(pace_step)
 
 # The radio's control packets and the relay's words for a dropped payload: DDS-free, but
 # compiled into the relay host.
