@@ -785,7 +785,10 @@ int ConservativeStation::root_of(Cause c) {
 // not handed in yet would change the order of things against the instant air.
 void ConservativeStation::step(TimeNs pace_ns, TimeNs ask_ns, StationSink& out) {
   started_ = true;
-  if (finished_) return;
+  if (finished_) {
+    overdue_ns_ = kNever;
+    return;
+  }
   CheckingSink sink(*this, out);
   const TimeNs limit_now = std::min(pace_ns, end_ns_);
   TimeNs limit = 0;
@@ -860,11 +863,12 @@ void ConservativeStation::step(TimeNs pace_ns, TimeNs ask_ns, StationSink& out) 
   const TimeNs settled = settled_ns();
   const TimeNs ask = std::min(pace_ns, ask_ns);
   const bool waits = next != kNever && next <= end_ns_ && next > settled;
-  overdue_ns_ = waits && next <= pace_ns ? next : kNever;
+  // The run's end counts as a decision too once nothing else is left before it.
+  const bool ends = end_ns_ != kNever && settled < end_ns_ && next > end_ns_;
+  overdue_ns_ = waits && next <= pace_ns ? next : ends && end_ns_ <= pace_ns ? end_ns_ : kNever;
   if (waits && next <= ask) own_need_ns_ = next;
   finishing_ = false;
-  if (own_need_ns_ == kNever && end_ns_ != kNever && settled < end_ns_ && next > end_ns_ &&
-      end_ns_ <= ask) {
+  if (own_need_ns_ == kNever && ends && end_ns_ <= ask) {
     own_need_ns_ = end_ns_;
     finishing_ = true;
   }

@@ -54,8 +54,8 @@ struct HostOptions {
   // Pace real: decisions advance in steps of this much wall time (pace_step.hpp), up to one
   // step behind the wall clock; 0: continuously. Stations with a bridge (an asynchronous app)
   // keep the continuous pace, so DDS input is not stamped a step before it came. Measured at
-  // 100 stations, one participant each, Cyclone: 190 % of a core continuously, 85 % in steps of
-  // 100 ms, the same result (BENCHMARKS.md 5g).
+  // 100 stations, one participant each, Cyclone: 192 % of a core continuously, 89 % in steps of
+  // 100 ms with the ask delay below, the same result (BENCHMARKS.md 5g).
   double pace_step_s = 0.1;
   // In steps: a station asks its neighbours for a decision of the step just begun only this
   // much wall time after the step began (their own sweep's news usually comes first).
