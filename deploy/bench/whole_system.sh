@@ -5,6 +5,7 @@
 # process, the navigator's cost per sample, the age of nav_state (capsule sample time ->
 # navigator publish, model time), what verify says against the capsule's log, and the
 # navigation result. Usage: deploy/bench/whole_system.sh [VENDOR...]
+# Env: UP_ARGS (more `ridanet up` options, e.g. "--pace-step-ms 0"), RIDANET_BIN, BENCH_OUT.
 set -euo pipefail
 source "$(dirname "$0")/lib.sh"
 bench_enter_netns "$0" "$@"
@@ -12,12 +13,14 @@ bench_machine
 vendors=("$@")
 [ ${#vendors[@]} -gt 0 ] || vendors=(cyclonedds fastdds mixed)
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
+read -ra extra <<< "${UP_ARGS:-}"  # more `ridanet up` options, e.g. UP_ARGS="--pace-step-ms 0"
 for v in "${vendors[@]}"; do
   out="${BENCH_OUT}/whole-${v}"
   rm -rf "$out"
   mkdir -p "$out"
   cmd=("${RIDANET_BIN}/ridanet" up --scenario "${repo}/deploy/scenarios/drill-pipe-5in.toml"
-       --source capsule --dds "$v" --duration 120 --run-dir "$out/run" --summary "$out/summary.json" --quiet)
+       --source capsule --dds "$v" --duration 120 --run-dir "$out/run" --summary "$out/summary.json" --quiet
+       "${extra[@]}")
   echo "# load before: $(cut -d' ' -f1-3 /proc/loadavg)"
   echo "\$ ${cmd[*]}"
   "${cmd[@]}" 2> "$out/up.log" || { echo "ridanet up failed: see $out/up.log"; tail -5 "$out/up.log"; continue; }
