@@ -12,6 +12,11 @@
 
 namespace ridanet::station {
 
+// The default step (ridanet up and ridanet-relay --pace-step-ms): 100 stations one participant
+// each at 89 % of a core instead of 192 %, a navigation state at most ~50 ms older
+// (BENCHMARKS.md 5g).
+inline constexpr double kDefaultPaceStep_ms = 100.0;
+
 class PaceStep {
  public:
   // step_ns <= 0: no steps (the pace is the wall clock's model time itself).

@@ -530,6 +530,7 @@ struct StationHost::Impl {
       // Next wake: a doorbell (frames, promises, run control) or, at pace real, the wall
       // clock reaching the next decision that waits only for it; the stats and keep-alives.
       int64_t wake = next_stats;
+      const TimeNs now_model = clock.model_at(mono);
       for (auto& h : stations) {
         wake = std::min(wake, h->air->next_keepalive_mono_ns());
         wake = std::min(wake, h->air->next_liveliness_check_mono_ns());
@@ -537,15 +538,13 @@ struct StationHost::Impl {
           TimeNs t = h->sync->engine().next_event_ns();
           if (h->submitter) t = std::min(t, h->submitter->earliest_submit_ns());
           if (end != relay::kNever) t = std::min(t, end);
-          if (t != relay::kNever) t = steps_for(*h).decidable_from(t);
-          const TimeNs now_model = clock.model_at(mono);
-          if (t != relay::kNever && t > pace_of(*h, now_model))
-            wake = std::min(wake, clock.monotonic_for(t));
+          const PaceStep s = steps_for(*h);
+          const TimeNs pace = s.pace_at(now_model);
+          if (t != relay::kNever) t = s.decidable_from(t);
+          if (t != relay::kNever && t > pace) wake = std::min(wake, clock.monotonic_for(t));
           // A need held back at this step's start is announced once the delay is over.
-          if (ask_delay_ns > 0 && steps_for(*h).step_ns() > 0) {
-            const TimeNs ask_at = pace_of(*h, now_model) + ask_delay_ns;
-            if (ask_at > now_model) wake = std::min(wake, clock.monotonic_for(ask_at));
-          }
+          if (ask_delay_ns > 0 && s.step_ns() > 0 && pace + ask_delay_ns > now_model)
+            wake = std::min(wake, clock.monotonic_for(pace + ask_delay_ns));
         }
       }
       const bool rung = bell.wait_until(steady_at(wake));

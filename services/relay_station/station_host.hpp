@@ -20,6 +20,7 @@
 #include "services/bus/network_profile.hpp"
 #include "services/bus/vendor.hpp"
 #include "services/relay_station/bha_bridge.hpp"
+#include "services/relay_station/pace_step.hpp"
 #include "services/relay_station/surface_bridge.hpp"
 
 namespace ridanet::station {
@@ -56,7 +57,7 @@ struct HostOptions {
   // keep the continuous pace, so DDS input is not stamped a step before it came. Measured at
   // 100 stations, one participant each, Cyclone: 192 % of a core continuously, 89 % in steps of
   // 100 ms with the ask delay below, the same result (BENCHMARKS.md 5g).
-  double pace_step_s = 0.1;
+  double pace_step_s = kDefaultPaceStep_ms * 1e-3;
   // In steps: a station asks its neighbours for a decision of the step just begun only this
   // much wall time after the step began (their own sweep's news usually comes first).
   double step_ask_delay_s = 0.005;

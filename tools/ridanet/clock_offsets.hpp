@@ -1,7 +1,7 @@
 // The clocks of a string across hosts, measured at start. The run's epoch goes out in
 // sim/run_control as an instant of the launcher's CLOCK_MONOTONIC (services/kit/model_clock.hpp)
 // together with, per host, how far that host's clock is ahead; each process reads the epoch
-// shifted by its host's figure (services/kit/run_follower.hpp, RIDANET_HOST). No decision of
+// shifted by its host's figure (services/kit/run_follower.hpp, RIDANET_HOST_INDEX). No decision of
 // the air depends on the wall clock (conservative synchronisation, docs/station.md); what an
 // unshifted epoch would do:
 //  - a host whose clock is behind by d starts d late and decides d late: no decision changes

@@ -90,7 +90,7 @@ struct UpOptions {
   uint64_t saturate_packets = 0;
   bool host_waits_tx_status = false;
   std::string pace = "real";
-  double pace_step_ms = 100.0;
+  double pace_step_ms = station::kDefaultPaceStep_ms;
   // Capsule source: the sensor, and the navigator's stop plan.
   std::string imu = "memsense";
   double alignment_s = 30.0;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "relay/scenario.hpp"
+#include "services/relay_station/pace_step.hpp"
 #include "tools/ridanet/hosts_file.hpp"
 #include "tools/ridanet/process_group.hpp"
 
@@ -32,8 +33,8 @@ struct LaunchOptions {
   bool host_waits_tx_status = false;  // MCUs wait for each TX status before the next request
   uint64_t saturate_packets = 0;      // synthetic: the throughput test's packets (0: schedule)
   double time_scale = 1.0;
-  std::string pace = "real";    // real | max (docs/station.md, "Conservative synchronisation")
-  double pace_step_ms = 100.0;  // pace real: decisions in steps of this much wall time
+  std::string pace = "real";  // real | max (docs/station.md, "Conservative synchronisation")
+  double pace_step_ms = station::kDefaultPaceStep_ms;  // pace real: decisions in such steps
   // Capsule source.
   std::string imu = "memsense";
   double sample_rate_hz = 5.0;
